@@ -11,6 +11,9 @@ use crate::gait::{Gait, LEG_COUNT, wrap_angle};
 use crate::rng::SplitMix64;
 use crate::{Error, Result};
 
+/// Largest state dimension of a [`Cpg`] of any [`OscillatorModel`] (stack scratch size).
+pub(crate) const MAX_CPG_DIM: usize = 32;
+
 /// Which legs are coupled.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Coupling {

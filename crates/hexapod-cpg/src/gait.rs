@@ -109,7 +109,7 @@ impl Gait {
 }
 
 /// Wrap an angle to `(−π, π]` (rad).
-pub fn wrap_angle(a: f64) -> f64 {
+pub(crate) fn wrap_angle(a: f64) -> f64 {
     let w = a.rem_euclid(TAU);
     if w > std::f64::consts::PI { w - TAU } else { w }
 }

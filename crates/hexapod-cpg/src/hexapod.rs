@@ -8,7 +8,7 @@ use phs_core::ode::{
 };
 use screw_zmp::{GroundPlane, PointContact, ZmpOptions, center_of_pressure};
 
-use crate::cpg::{Cpg, CpgCommand, CpgParams, HipMap, OscillatorModel};
+use crate::cpg::{Cpg, CpgCommand, CpgParams, HipMap, HipTarget, MAX_CPG_DIM, OscillatorModel};
 use crate::error::{in_range, non_negative, positive};
 use crate::gait::{LEG_COUNT, Leg};
 use crate::multibody::{Base, Body, JointKind, JointSpring, Kinematics, Multibody, RigidInertia};
@@ -515,6 +515,40 @@ impl Hexapod {
     /// The CPG.
     pub fn cpg(&self) -> &Cpg {
         &self.cpg
+    }
+
+    /// Where the CPG state lies in the hexapod state `x` (after the multibody position and
+    /// velocity, before the ledger): `x[hex.cpg_state_range()]` is a state of [`Hexapod::cpg`].
+    ///
+    /// # Examples
+    /// ```
+    /// use hexapod_cpg::{CpgCommand, CpgParams, Gait, Hexapod, HexapodParams, HipMap, LegConcept, OscillatorModel};
+    /// use phs_core::ode::OdeSystem;
+    /// let hex = Hexapod::new(HexapodParams::new(LegConcept::Slip), OscillatorModel::Hopf,
+    ///                        CpgParams::default(), CpgCommand::new(4.0, 0.35, Gait::Tripod)?,
+    ///                        HipMap::hexapod_default())?;
+    /// assert_eq!(hex.cpg_state_range().len(), hex.cpg().dim());
+    /// # Ok::<(), hexapod_cpg::Error>(())
+    /// ```
+    pub fn cpg_state_range(&self) -> std::ops::Range<usize> {
+        let (_, v_end, c_end, _) = self.offsets();
+        v_end..c_end
+    }
+
+    /// The hip targets `(q_d, q̇_d)` of the six legs (rad, rad/s) that the servos follow at
+    /// hexapod state `x` (time `t`, s): the [`HipMap`] of the CPG's oscillators, with the
+    /// rates from the CPG's right-hand side.
+    ///
+    /// # Panics
+    /// If `x` has the wrong length.
+    #[track_caller]
+    pub fn hip_targets(&self, t: f64, x: &[f64]) -> [HipTarget; LEG_COUNT] {
+        assert_eq!(x.len(), self.dim(), "hexapod state length");
+        let cx = &x[self.cpg_state_range()];
+        let mut dx = [0.0; MAX_CPG_DIM];
+        let dx = &mut dx[..cx.len()];
+        self.cpg.rhs(t, cx, dx);
+        self.map.targets(&self.cpg, cx, dx)
     }
 
     /// Total mass m (kg).

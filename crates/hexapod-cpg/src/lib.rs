@@ -12,7 +12,7 @@ pub use cpg::{
     Coupling, Cpg, CpgCommand, CpgParams, HipMap, HipTarget, OscillatorModel, OscillatorOutput,
 };
 pub use error::{Error, Result};
-pub use gait::{Gait, LEG_COUNT, Leg, wrap_angle};
+pub use gait::{Gait, LEG_COUNT, Leg};
 pub use hexapod::{
     ContactParams, DecouplerParams, FallCause, Hexapod, HexapodParams, LEDGER_STATES, Ledger,
     LegConcept, Metrics, RunOptions, RunOutcome, RunResult, Sample, ServoParams,
@@ -20,4 +20,3 @@ pub use hexapod::{
 pub use multibody::{
     Base, Body, JointKind, JointSpring, Kinematics, Multibody, RigidInertia, STANDARD_GRAVITY,
 };
-pub use rng::SplitMix64;
