@@ -12,7 +12,8 @@ use crate::poincare::{
 };
 
 /// A detected bifurcation along a branch.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum BifurcationKind {
     /// A real multiplier crossed −1 (period doubling / flip).
     PeriodDoubling,
@@ -25,7 +26,8 @@ pub enum BifurcationKind {
 
 /// A bifurcation located between two continuation points (linear interpolation of the
 /// crossing multiplier).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Bifurcation {
     /// Kind.
     pub kind: BifurcationKind,
@@ -273,7 +275,8 @@ where
 }
 
 /// When an initial condition counts as inside the basin.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BasinCriterion {
     /// Strides the walker must complete (the report uses 50, §2.2.2).
     pub steps: usize,
@@ -293,7 +296,8 @@ impl Default for BasinCriterion {
 }
 
 /// Outcome of one initial condition.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BasinCell {
     /// Whether the criterion holds.
     pub inside: bool,
@@ -341,7 +345,8 @@ pub fn basin_cell<M: PoincareMap + ?Sized>(
 
 /// A 2-D grid of deviations `(Δz_a, Δz_b)` around a fixed point on the section (other
 /// reduced coordinates at their fixed-point values).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BasinGrid {
     /// The two reduced coordinates varied.
     pub axes: [usize; 2],
@@ -472,7 +477,8 @@ pub trait StepDown: HybridSystem + SectionChart + Sized + Sync {
 }
 
 /// Outcome of one step-down trial.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct StepDownTrial {
     /// Step-down height (model length unit).
     pub height: f64,

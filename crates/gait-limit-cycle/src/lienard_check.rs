@@ -19,7 +19,8 @@ use crate::error::{Error, Result, ensure_positive};
 use crate::oscillators::Lienard;
 
 /// Sampling domain and tolerances of the Liénard checker.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LienardDomain {
     /// Right end of the domain x_max > 0 (the checks use [−x_max, x_max]).
     pub x_max: f64,
@@ -57,7 +58,8 @@ impl LienardDomain {
 }
 
 /// Outcome of one condition.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ConditionCheck {
     /// True if the condition held at every sample.
     pub holds: bool,
@@ -81,7 +83,8 @@ impl ConditionCheck {
 }
 
 /// Report of the five Liénard conditions.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LienardReport {
     /// 1. f and g continuously differentiable.
     pub c1_differentiable: ConditionCheck,

@@ -31,14 +31,16 @@ use crate::flow::Autonomous;
 /// approx::assert_relative_eq!(dx[1], -(0.25 - 1.0) * 1.0 - 0.5, epsilon = 1e-15);
 /// # Ok::<(), gait_limit_cycle::Error>(())
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct VanDerPol {
     p: OscillatorParams,
 }
 
 /// Parameters of the Van der Pol and Rayleigh oscillators: damping parameter μ > 0 and
 /// stiffness K > 0 (both per unit mass; μ in 1/s per unit amplitude², K in 1/s²).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct OscillatorParams {
     mu: f64,
     k: f64,
@@ -98,7 +100,8 @@ impl Autonomous for VanDerPol {
 }
 
 /// Rayleigh oscillator (2.2): `ẍ + μ (ẋ² − 1) ẋ + K x = 0`, state `[x, ẋ]`.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Rayleigh {
     p: OscillatorParams,
 }

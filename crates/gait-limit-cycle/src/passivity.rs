@@ -138,7 +138,8 @@ impl PassiveLti {
 }
 
 /// Slow adaptation `z = y / (τ s + 1)` fed back with gain κ.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Adaptation {
     /// Time constant τ (> 0).
     pub tau: f64,
@@ -160,7 +161,8 @@ impl Adaptation {
 }
 
 /// Kind of the first imaginary-axis crossing of `G_k`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum CrossingKind {
     /// A complex-conjugate pair (±iω, ω > 0): Hopf, scenario 1.
     Hopf,
@@ -169,7 +171,8 @@ pub enum CrossingKind {
 }
 
 /// The critical gain of [`LurieOscillator::critical_gain`].
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CriticalGain {
     /// k*.
     pub k_star: f64,

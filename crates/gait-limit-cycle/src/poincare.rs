@@ -219,7 +219,8 @@ impl<M: PoincareMap + ?Sized> PoincareMap for Iterated<'_, M> {
 }
 
 /// How the stride-map Jacobian is obtained.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum JacobianMethod {
     /// Variational equations with saltation at the reset (exact up to integration error).
     Sensitivity,

@@ -99,7 +99,8 @@ fn walker_action(i: usize, x: &[f64], min_angle: f64) -> GuardAction {
 /// assert!(fp.is_stable());
 /// # Ok::<(), gait_limit_cycle::Error>(())
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct SimplestWalker {
     gamma: f64,
     min_strike_angle: f64,
@@ -267,7 +268,8 @@ impl SectionChart for SimplestWalker {
 }
 
 /// Parameters of the compass walker with point masses and arc feet.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CompassParams {
     /// Hip mass M (kg).
     pub hip_mass: f64,
@@ -354,7 +356,8 @@ impl CompassParams {
 ///
 /// Section chart: `z = (θ, θ̇, φ̇)` after heel strike, `lift(z) = (θ, 2θ, θ̇, φ̇)` (with m > 0 the
 /// post-impact swing velocity is not fixed by θ̇, so the section is three-dimensional).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct CompassWalker {
     p: CompassParams,
     min_strike_angle: f64,

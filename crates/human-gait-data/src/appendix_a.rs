@@ -102,7 +102,8 @@ impl TrialParams {
 /// (knee: up to 15 %); A.7's knee power is `M (ω_leg − ω_thigh)` with A.3's velocities, its
 /// ankle power uses a foot velocity that differs from A.3's (and from the derivative of A.3's
 /// foot angle) by up to 0.9 rad/s at push-off. See `docs/models/human-gait.md`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum PowerSource {
     /// `−M θ̇` with the segment velocities of A.3 (the segments of the inverse dynamics that
     /// produced A.5's moments) on every frame. The crate's default.

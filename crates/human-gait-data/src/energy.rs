@@ -9,13 +9,12 @@
 //! parts are exact for that interpolant (split at the zero crossings). `T` is the real stride
 //! time: the energy of a stride does not change when it is resampled to % of cycle.
 
-use serde::Serialize;
-
 use crate::error::{Error, Result, ensure_finite};
 use crate::record::{CycleRecord, Joint};
 
 /// Which part of the power to integrate.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum PowerSign {
     /// `max(P, 0)`: generation.
     Generation,
@@ -81,7 +80,8 @@ pub fn integrate_signed(x: &[f64], y: &[f64], a: f64, b: f64, sign: PowerSign) -
 }
 
 /// A phase window `[from, to]` in % of cycle.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Window {
     /// Start (% of cycle).
     pub from_pct: f64,
@@ -90,7 +90,8 @@ pub struct Window {
 }
 
 /// The four areas of Figure 1.1 as windows in % of cycle.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PhaseWindows {
     /// Knee absorption A1 (pre-swing).
     pub a1_knee: Window,
@@ -170,7 +171,8 @@ impl PhaseWindows {
 }
 
 /// The energies of Figure 1.1 and the stride totals (J/kg).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PhaseEnergies {
     /// Knee absorption A1 (J/kg).
     pub a1_j_per_kg: f64,

@@ -14,13 +14,12 @@
 //! ```
 //! Indices are 0-based sample indices; [`DetectedStride::to_events`] turns them into times.
 
-use serde::Serialize;
-
 use crate::error::{Error, Result, ensure_positive};
 use crate::record::GaitEvents;
 
 /// Thresholds of the event detection.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct EventDetection {
     /// Vertical GRF below which the foot is off the ground (N/kg). Default 0.3 N/kg
     /// (≈ 3 % of body weight, the usual 20 N for a 60 kg subject).
@@ -72,7 +71,8 @@ pub struct FootSignals<'a> {
 }
 
 /// The events of one stride, as sample indices.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DetectedStride {
     /// Heel strike starting the stride (kinematic).
     pub heel_strike: usize,

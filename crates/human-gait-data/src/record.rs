@@ -11,14 +11,13 @@
 //! With these signs a passive linear spring `M = K (θ − θ0)` has `K > 0`, and the energy it
 //! absorbs from the joint is `−∫P dt = ∫M dθ`.
 
-use serde::Serialize;
-
 use crate::error::{Error, Result, ensure_finite, ensure_positive};
 
 /// Angle, moment and power of one joint, one value per sample.
 ///
 /// Units and signs: see the [module documentation](self).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct JointSeries {
     /// Joint angle (rad): knee flexion +, ankle dorsiflexion +.
     pub angle_rad: Vec<f64>,
@@ -88,7 +87,8 @@ impl JointSeries {
 }
 
 /// The two joints analysed in chapter 1.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Joint {
     /// Knee (flexion +).
     Knee,
@@ -128,7 +128,8 @@ fn check_increasing(name: &'static str, v: &[f64]) -> Result<()> {
 }
 
 /// Gait events of one stride (s, on the record's time axis).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct GaitEvents {
     /// Heel strike that starts the stride (0 % of the cycle).
     pub heel_strike_s: f64,
@@ -144,7 +145,8 @@ pub struct GaitEvents {
 ///
 /// The record may extend beyond the stride (Appendix A covers 1.5 s); analyses use
 /// [`GaitRecord::resample_cycle`] to obtain the stride on a % of cycle axis.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct GaitRecord {
     body_mass_kg: f64,
     time_s: Vec<f64>,
@@ -320,7 +322,8 @@ fn check_event(event: &'static str, t: f64, min_s: f64, max_s: f64) -> Result<()
 ///
 /// Energy of a power trace: `E = T/100 · ∫ P d(%)` (J/kg). A cycle record is periodic: when the
 /// last sample is below 100 % the constructor repeats the 0 % sample at 100 %.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct CycleRecord {
     stride_time_s: f64,
     body_mass_kg: f64,

@@ -13,8 +13,6 @@
 //! absorbs is `∫ M dθ = −∫ P dt` along the measured path (trapezoid rule on the samples with
 //! interpolated end points). Both are J/kg; positive = stored/absorbed.
 
-use serde::Serialize;
-
 use crate::error::{Error, Result, ensure_finite};
 use crate::record::{CycleRecord, Joint, interp};
 
@@ -22,7 +20,8 @@ use crate::record::{CycleRecord, Joint, interp};
 pub const MIN_ANGLE_SPREAD_RAD: f64 = 1e-6;
 
 /// How the line is chosen.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum FitMethod {
     /// Through the two end points of the interval.
     Secant,
@@ -31,7 +30,8 @@ pub enum FitMethod {
 }
 
 /// A linear elastic fit `M ≈ K θ + c` over `[from_pct, to_pct]`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LinearFit {
     /// Method.
     pub method: FitMethod,

@@ -21,14 +21,13 @@
 //! element and phase, the energy stored and returned, and the muscle work that remains
 //! (`P_muscle = P_joint + Σ dH/dt`).
 
-use serde::Serialize;
-
 use crate::energy::{PhaseWindows, Window};
 use crate::error::{Error, Result, ensure_finite};
 use crate::record::{CycleRecord, Joint};
 
 /// One spring of the conceptual design.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SpringElement {
     /// Name (`C1`, `C2`, `C3`).
     pub name: String,
@@ -171,7 +170,8 @@ fn raw_elongation(cycle: &CycleRecord, e: &SpringElement, i: usize) -> f64 {
 }
 
 /// Fitted stiffnesses of a design.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FittedStorage {
     /// The elements.
     pub elements: Vec<SpringElement>,
@@ -307,7 +307,8 @@ pub fn fit_storage(cycle: &CycleRecord, elements: &[SpringElement]) -> Result<Fi
 }
 
 /// Energy exchanged by one element (J/kg).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ElementLedger {
     /// Element name.
     pub name: String,
@@ -324,7 +325,8 @@ pub struct ElementLedger {
 }
 
 /// The storage elements against the measured energies of Figure 1.1.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct StorageLedger {
     /// Per element.
     pub elements: Vec<ElementLedger>,

@@ -20,7 +20,8 @@ pub const KERNEL_RTOL: f64 = vsa_designs::KERNEL_RTOL;
 /// assert_eq!(law.rate(2.0, 1.5), 25.0);
 /// assert!(vsa_control::ForceLaw::new(0.0).is_err());
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct ForceLaw {
     gain: f64,
 }
@@ -55,7 +56,8 @@ impl ForceLaw {
 /// let law = vsa_control::StiffnessLaw::new(200.0, 5.0).unwrap();
 /// assert_eq!(law.rate(180.0), 100.0);
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct StiffnessLaw {
     target: f64,
     gain: f64,
@@ -108,7 +110,8 @@ impl StiffnessLaw {
 /// approx::assert_relative_eq!(w.alpha(2e-3), 3.0, max_relative = 1e-15);
 /// assert!(vsa_control::EnergyWeight::new(0.0, 1e-3).is_err());
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct EnergyWeight {
     floor: f64,
     energy_scale: f64,
@@ -274,7 +277,8 @@ pub fn weighted_pinv(
 
 /// What a control law asks of the actuator at one instant: the desired force rate
 /// `Ḟ = g_F(F_d, F)` (N/s) and the measured output velocity `ṙ`.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Demand {
     /// Desired force rate `Ḟ` (N/s or N·m/s).
     pub force_rate: f64,
@@ -290,7 +294,8 @@ impl Demand {
 }
 
 /// The three controllers of section 5.1.2.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub enum Controller {
     /// Nominal control (5.8): `q̇_n = V⁺(Ḟ − (L_{v_r}F) ṙ)`.
     Nominal,
@@ -306,7 +311,8 @@ pub enum Controller {
 }
 
 /// Remarks 5.1.6–5.1.7 made measurable, for the stiffness part `q̇_kV` of (5.14).
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct StiffnessPart {
     /// `q̇_k`, the minimum-norm solution of `(∂K/∂q) q̇_k = g_K(K_d, K)`.
     pub qdot_k: Vec<f64>,
@@ -324,7 +330,8 @@ pub struct StiffnessPart {
 }
 
 /// The control input of one controller at one instant.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ControlRate {
     /// The total `q̇` to apply.
     pub qdot: Vec<f64>,

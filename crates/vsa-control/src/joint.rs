@@ -20,7 +20,8 @@ use crate::field::ControlPoint;
 /// assert!(vsa_control::LinearJoint::new(1.0).is_ok());
 /// assert!(vsa_control::LinearJoint::new(-1.0).is_err());
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct LinearJoint {
     mass: f64,
 }
@@ -49,7 +50,8 @@ impl LinearJoint {
 /// let pd = vsa_control::PdGains::new(50.0, 10.0).unwrap();
 /// assert_eq!(pd.force(0.1, 0.0, 0.0, 0.0), 5.0);
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PdGains {
     kp: f64,
     kv: f64,
@@ -92,7 +94,8 @@ impl PdGains {
 /// approx::assert_relative_eq!(x, 0.10, epsilon = 1e-15);
 /// approx::assert_abs_diff_eq!(v, 0.0, epsilon = 1e-15);
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct SineReference {
     amplitude: f64,
     frequency: f64,
@@ -135,7 +138,8 @@ impl SineReference {
 /// let d = vsa_control::Disturbance::report_d5_1();
 /// assert_eq!((d.force(), d.t_on(), d.t_off()), (2.0, 5.0, 6.0));
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Disturbance {
     force: f64,
     t_on: f64,
@@ -199,7 +203,8 @@ impl Disturbance {
 /// assert!(s.check(&[0.2, 0.0]).is_err());
 /// assert!(vsa_control::Stroke::new(&[1.0], &[0.0]).is_err());
 /// ```
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Stroke {
     lo: Vec<f64>,
     hi: Vec<f64>,
@@ -271,7 +276,8 @@ impl Stroke {
 }
 
 /// Integration and recording options of [`ClosedLoop::simulate`].
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SimOptions {
     /// Final time (s), default 20 s (two periods of the 0.1 Hz reference).
     pub t_end: f64,
@@ -295,7 +301,8 @@ impl Default for SimOptions {
 }
 
 /// One recorded instant of a closed-loop run (SI units).
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Sample {
     /// Time (s).
     pub t: f64,

@@ -9,7 +9,8 @@ use crate::joint::{
 };
 
 /// Which of the three laws of section 5.1.2.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum ControllerKind {
     /// (5.8).
     Nominal,
@@ -52,7 +53,8 @@ impl ControllerKind {
 /// approx::assert_relative_eq!(run.samples[0].stiffness, 200.0, max_relative = 1e-12);
 /// assert!(run.ledger.max_abs_residual() < 1e-8);
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct DisturbanceExperiment {
     /// vsaUT spring constant k (N/m).
     pub spring_constant: f64,

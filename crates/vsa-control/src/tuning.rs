@@ -22,7 +22,8 @@ use crate::error::{Error, Result, ensure_finite, ensure_non_negative, ensure_pos
 /// approx::assert_relative_eq!(p.link_side_inertia(), 0.1 + 0.34 * 0.34, max_relative = 1e-15);
 /// approx::assert_relative_eq!(p.link_natural_frequency(53.2).unwrap(), 2.5, max_relative = 1e-3);
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TwoMassParams {
     /// Motor inertia including the gearbox, reflected to the joint, I_M (kg·m²).
     pub motor_inertia: f64,
@@ -123,7 +124,8 @@ impl TwoMassParams {
 /// ```
 /// The report says only "starts at 3 Hz and smoothly decreases to 2 Hz within 10 s"; the
 /// raised-cosine profile is our choice (docs/models/vsa-control.md).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum LinkReference {
     /// Fixed frequency.
     Sine {
@@ -266,7 +268,8 @@ impl LinkReference {
 }
 
 /// How the joint stiffness K(t) is set during a motion.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum StiffnessSchedule {
     /// A constant stiffness (N·m/rad).
     Fixed(f64),
@@ -276,7 +279,8 @@ pub enum StiffnessSchedule {
 }
 
 /// The motor motion that makes the link follow the reference, at one instant.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MotorState {
     /// Time (s).
     pub t: f64,
@@ -306,7 +310,8 @@ impl MotorState {
 }
 
 /// The two-mass joint driven along a reference with a stiffness schedule.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TwoMassJoint {
     /// The parameters.
     pub params: TwoMassParams,
@@ -386,7 +391,8 @@ impl TwoMassJoint {
 }
 
 /// Whether a DC drive recovers the energy of negative electrical power.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Regeneration {
     /// Negative electrical power is returned to the supply (counted negative).
     Recovered,
@@ -410,7 +416,8 @@ pub enum Regeneration {
 /// // lossless gear: P_el = R i² + T ω
 /// approx::assert_relative_eq!(m.electrical_power(1.0, 2.0), 3.0, max_relative = 1e-12);
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DcMotor {
     /// Winding resistance R (Ω).
     pub resistance: f64,
@@ -497,7 +504,8 @@ impl DcMotor {
 /// P_f = μ · 2 k_s r_s |sin α| · |ṙ_s|         (sliding friction under the net spring load)
 /// consumption = ∫ (|P_s| + P_f) / η_s dt     (negative work lost)
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct StiffnessMechanism {
     /// Spring constant of each of the two springs k_s (N/m).
     pub spring_constant: f64,
@@ -572,7 +580,8 @@ impl StiffnessMechanism {
 }
 
 /// Energies of one motion (J).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MotionEnergy {
     /// Duration (s).
     pub duration: f64,
@@ -678,7 +687,8 @@ pub const TRACK_RTOL: f64 = 1e-12;
 pub const TRACK_MAX_NEWTON: usize = 30;
 
 /// Which stiffness [`track_link`] holds at the scheduled value.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum StiffnessDefinition {
     /// The local apparent stiffness `K(q, r) = −∂F/∂r` at the current deflection.
     Local,
@@ -725,7 +735,8 @@ type RawTrack = (f64, nalgebra::Vector2<f64>, f64, f64, Vec<f64>);
 
 /// One instant of a VSA design driving the link: the internal configuration q that realises
 /// the link motion and the scheduled stiffness, and the power of each internal actuator.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TrackPoint {
     /// Time (s).
     pub t: f64,

@@ -18,7 +18,8 @@ pub const KERNEL_RTOL: f64 = 1e-10;
 /// energy efficient (section 3.1):  ∃ v ∈ ker A with ∂K/∂q · v ≠ 0
 /// K = Bᵀ M B + e_Sᵀ ∂B/∂r  can change at constant energy only through B(q)   (3.24)
 /// ```
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct EfficiencyReport {
     /// Design name.
     pub design: String,

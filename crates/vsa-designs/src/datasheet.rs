@@ -19,7 +19,8 @@ const STIFFNESS_TIE_RTOL: f64 = 1e-12;
 const EQUILIBRIUM_FTOL: f64 = 1e-12;
 
 /// What to put on the datasheet.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DatasheetSpec {
     /// Box of the internal configuration: `(lo, hi)` per q_j (units of q_j).
     pub q_box: Vec<(f64, f64)>,
@@ -80,7 +81,8 @@ impl DatasheetSpec {
 }
 
 /// A point of a force–deflection curve.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CurvePoint {
     /// Deflection `δ = r − r_eq` (m or rad).
     pub deflection: f64,
@@ -89,7 +91,8 @@ pub struct CurvePoint {
 }
 
 /// The force–deflection curve at one stiffness preset.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ForceDeflectionCurve {
     /// Internal configuration of the preset.
     pub q: Vec<f64>,
@@ -109,7 +112,8 @@ pub struct ForceDeflectionCurve {
 ///
 /// Motors are assumed not to recover energy: the cost of a path is its positive work
 /// `Σ max(0, W_step)` (J).
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct StiffnessChangeCost {
     /// Start (minimum stiffness) configuration.
     pub q_start: Vec<f64>,
@@ -125,7 +129,8 @@ pub struct StiffnessChangeCost {
 }
 
 /// A VSA datasheet.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Datasheet {
     /// Design name.
     pub design: String,
@@ -151,6 +156,7 @@ impl Datasheet {
     /// # Errors
     /// Never for finite data (serde_json cannot fail on these types); non-finite numbers are
     /// written as `null`.
+    #[cfg(feature = "serde")]
     pub fn to_json(&self) -> serde_json::Result<String> {
         serde_json::to_string_pretty(self)
     }

@@ -26,7 +26,8 @@ impl<T> DualScalar for T where T: DualNum<Primitive = f64> + Copy {}
 /// Sizes of a design: `n` internal degrees of freedom q, `m` elastic elements with state s.
 ///
 /// The output r is always scalar (one-dimensional, section 4.2.1 of the report).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Dims {
     /// Number `n` of internal (actuated) degrees of freedom q.
     pub dof: usize,

@@ -14,7 +14,8 @@ use crate::error::{Error, Result, ensure_positive};
 // ---------------------------------------------------------------------------------------------
 
 /// Parameters of design I (vsaUT).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct VsaUtParams {
     /// Elastic constant k of the zero-free-length linear spring (N/m).
     pub spring_constant: f64,
@@ -105,7 +106,8 @@ impl VsaDesign for VsaUt {
 // ---------------------------------------------------------------------------------------------
 
 /// Parameters of design II (AwAS).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AwasParams {
     /// Elastic constant k of each of the two linear springs (N/m).
     pub spring_constant: f64,
@@ -195,7 +197,8 @@ impl VsaDesign for Awas {
 // ---------------------------------------------------------------------------------------------
 
 /// Parameters shared by designs III and IV: two identical quadratic springs on a pulley.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct QuadraticSpringParams {
     /// Elastic constant k of each quadratic spring, H_i = k s_i³ / 3 (N/m², i.e. J/m³).
     pub spring_constant: f64,

@@ -7,7 +7,8 @@ use crate::design::{Dims, VsaDesign, raw_effort, raw_jacobians};
 use crate::error::{Result, ensure_positive};
 
 /// Parameters of the load of section 3.3.3.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LoadParams {
     /// Load inertia (kg for a linear output, kg·m² for a rotary one); `H_p = p²/(2 m)`.
     pub mass: f64,

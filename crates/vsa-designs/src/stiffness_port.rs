@@ -8,7 +8,8 @@ use phs_core::{DiracStructure, Mtf};
 use crate::error::{Result, ensure_positive};
 
 /// Parameters of the variable stiffness port with a load mass.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct StiffnessPortParams {
     /// Spring constant k (N/m), `H_s(s) = ½ k s²`.
     pub spring_constant: f64,

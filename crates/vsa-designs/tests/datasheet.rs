@@ -55,7 +55,9 @@ fn antagonistic_stiffness_change_costs_the_preload_energy() {
     }
     let md = sheet.to_markdown();
     assert!(md.contains("stiffness range"));
+    #[cfg(feature = "serde")]
     let json: serde_json::Value = serde_json::from_str(&sheet.to_json().unwrap()).unwrap();
+    #[cfg(feature = "serde")]
     assert!(json["stiffness_max"].as_f64().unwrap() > 3.9);
 }
 

@@ -1,0 +1,55 @@
+//! With the `serde` feature: walker presets and analysis results survive a JSON round trip
+//! unchanged (bitwise: serde_json writes the shortest round-tripping decimal and the
+//! dev-dependency enables its exact `float_roundtrip` parser). Types whose fields are private
+//! and validated by a constructor (`VanDerPol`, `SimplestWalker`, ...) are serialize-only: their
+//! JSON carries every field, and the constructor rebuilds the same value from it.
+#![cfg(feature = "serde")]
+
+use gait_limit_cycle::compliant::{CompliantParams, HuntCrossley};
+use gait_limit_cycle::{
+    CompassParams, Lienard, LienardDomain, LurieOscillator, VanDerPol, check_lienard,
+};
+
+/// Serialize to JSON text and read it back.
+fn json_round_trip<T: serde::Serialize + serde::de::DeserializeOwned>(x: &T) -> T {
+    serde_json::from_str(&serde_json::to_string(x).unwrap()).unwrap()
+}
+
+#[test]
+fn presets_round_trip() {
+    let compass = CompassParams::report_d5_1(0.0).unwrap();
+    assert_eq!(json_round_trip(&compass), compass);
+
+    let ground = HuntCrossley::report_d5_1();
+    assert_eq!(json_round_trip(&ground), ground);
+
+    let compliant = CompliantParams::report_d5_1(0.05).unwrap();
+    assert_eq!(json_round_trip(&compliant), compliant);
+}
+
+#[test]
+fn analysis_results_round_trip() {
+    let domain = LienardDomain::new(4.0, 400).unwrap();
+    assert_eq!(json_round_trip(&domain), domain);
+
+    let report = check_lienard(&Lienard::van_der_pol(1.0, 1.0).unwrap(), &domain);
+    assert!(report.all_hold());
+    assert_eq!(json_round_trip(&report), report);
+
+    let gain = LurieOscillator::van_der_pol_type(0.5, 1.0)
+        .unwrap()
+        .critical_gain(10.0, 200)
+        .unwrap();
+    assert_eq!(json_round_trip(&gain), gain);
+}
+
+#[test]
+fn validated_types_serialize_what_their_constructor_needs() {
+    let vdp = VanDerPol::new(0.7, 2.0).unwrap();
+    let v = serde_json::to_value(vdp).unwrap();
+    let (mu, k) = (
+        v["p"]["mu"].as_f64().unwrap(),
+        v["p"]["k"].as_f64().unwrap(),
+    );
+    assert_eq!(VanDerPol::new(mu, k).unwrap(), vdp);
+}
