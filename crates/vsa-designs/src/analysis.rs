@@ -3,8 +3,9 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::design::{Configuration, VsaDesign};
+use crate::design::{Configuration, VsaDesign, check_finite_vec};
 use crate::error::Result;
+use crate::linalg;
 
 /// Relative threshold for the numerical rank of `A` and for "does not change K" / "does not
 /// depend on q": singular values and derivatives below `KERNEL_RTOL` times the matrix scale
@@ -43,7 +44,9 @@ pub struct EfficiencyReport {
 /// Analyse `design` at configuration `c` (section 3.4).
 ///
 /// # Errors
-/// The design's configuration errors.
+/// The design's configuration errors (those of [`VsaDesign::evaluate`]);
+/// [`crate::Error::NotConverged`] if the (bounded) SVD of `A` fails;
+/// [`crate::Error::NonFiniteDerived`] if `∂K/∂q · v` overflows.
 ///
 /// # Examples
 /// ```
@@ -60,18 +63,22 @@ pub fn efficiency_report<D: VsaDesign>(design: &D, c: &Configuration) -> Result<
     let n = e.a.ncols();
     let m = e.a.nrows();
     // Null space of A from the SVD of A padded to n × n.
+    // (no internal degree of freedom: rank 0, empty kernel; no spring: A = 0, ker A = ℝⁿ)
     let mut padded = DMatrix::zeros(n.max(m), n);
     padded.view_mut((0, 0), (m, n)).copy_from(&e.a);
-    let svd = padded.svd(false, true);
-    let v_t = svd
-        .v_t
-        .as_ref()
-        .map_or_else(|| DMatrix::zeros(0, n), Clone::clone);
-    let smax = svd.singular_values.max().max(f64::MIN_POSITIVE);
+    let (singular_values, v_t) = if n == 0 {
+        (DVector::zeros(0), DMatrix::zeros(0, 0))
+    } else {
+        // A = scale · As (scale = 1 for ordinary entries)
+        let (svd, scale) = linalg::svd(&padded, false, true)?;
+        let v_t = svd.v_t.unwrap_or_else(|| DMatrix::zeros(0, n));
+        (svd.singular_values * scale, v_t)
+    };
+    let smax = singular_values.max().max(f64::MIN_POSITIVE);
     let tol = KERNEL_RTOL * smax.max(1.0);
     let mut kernel_basis = Vec::new();
     let mut rank_a = 0;
-    for (i, &sv) in svd.singular_values.iter().enumerate() {
+    for (i, &sv) in singular_values.iter().enumerate() {
         if sv > tol {
             rank_a += 1;
         } else {
@@ -92,6 +99,7 @@ pub fn efficiency_report<D: VsaDesign>(design: &D, c: &Configuration) -> Result<
         .iter()
         .map(|v| dk.dot(&DVector::from_column_slice(v)))
         .collect();
+    check_finite_vec("∂K/∂q · ker A", &stiffness_change_in_kernel)?;
     let energy_efficient = stiffness_change_in_kernel
         .iter()
         .any(|d| d.abs() > KERNEL_RTOL * k_scale);

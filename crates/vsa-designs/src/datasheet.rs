@@ -7,7 +7,7 @@ use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::fmt::Write as _;
 
-use crate::design::{Configuration, VsaDesign};
+use crate::design::{Configuration, VsaDesign, check_finite_vec};
 use crate::error::{Error, Result, ensure_finite, ensure_positive};
 
 /// Largest number of Newton steps for the unloaded equilibrium `F(q, r) = 0`.
@@ -17,6 +17,12 @@ const EQUILIBRIUM_MAX_ITER: usize = 50;
 const STIFFNESS_TIE_RTOL: f64 = 1e-12;
 /// Newton stops when `|F| ≤ EQUILIBRIUM_FTOL · (1 + |K|)` (force units; round-off of F).
 const EQUILIBRIUM_FTOL: f64 = 1e-12;
+/// Largest number of grid points `grid^n` of a datasheet: each point costs a Newton solve of a
+/// few autodiff evaluations, so 10⁶ points take tens of seconds; beyond that the request is a
+/// typed [`Error::TooLarge`] instead of an allocation failure or an effectively endless run.
+pub const DATASHEET_MAX_POINTS: usize = 1_000_000;
+/// Largest number of grid-graph edges `grid^n · 3^n` of the cheapest-path search.
+pub const DATASHEET_MAX_EDGES: usize = 100_000_000;
 
 /// What to put on the datasheet.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,8 +52,10 @@ impl DatasheetSpec {
     /// Validate the fields.
     ///
     /// # Errors
-    /// [`Error::EmptyRange`] for an inverted box, [`Error::NonPositive`] / [`Error::NonFinite`]
-    /// for bad sizes.
+    /// [`Error::EmptyRange`] for an inverted box, [`Error::NonFinite`] for a bound or a box
+    /// width `hi − lo` that is not finite, [`Error::NonPositive`] for sizes below their minimum,
+    /// [`Error::TooLarge`] beyond [`DATASHEET_MAX_POINTS`] grid points (or presets, curve
+    /// points, path points) or [`DATASHEET_MAX_EDGES`] grid edges.
     pub fn validate(&self) -> Result<()> {
         for &(lo, hi) in &self.q_box {
             ensure_finite("q_box", lo)?;
@@ -59,6 +67,8 @@ impl DatasheetSpec {
                     hi,
                 });
             }
+            // the grid is lo + (hi − lo)·i/(grid − 1): the width must be representable
+            ensure_finite("q_box width", hi - lo)?;
         }
         ensure_finite("r_guess", self.r_guess)?;
         ensure_finite("held_load", self.held_load)?;
@@ -73,6 +83,39 @@ impl DatasheetSpec {
                 return Err(Error::NonPositive {
                     name,
                     value: v as f64,
+                });
+            }
+        }
+        let n = self.q_box.len() as u32;
+        let points = self.grid.checked_pow(n).unwrap_or(usize::MAX);
+        if points > DATASHEET_MAX_POINTS {
+            return Err(Error::TooLarge {
+                name: "datasheet grid points grid^n",
+                requested: points,
+                max: DATASHEET_MAX_POINTS,
+            });
+        }
+        let edges = 3usize
+            .checked_pow(n)
+            .and_then(|e| e.checked_mul(points))
+            .unwrap_or(usize::MAX);
+        if edges > DATASHEET_MAX_EDGES {
+            return Err(Error::TooLarge {
+                name: "datasheet grid edges grid^n · 3^n",
+                requested: edges,
+                max: DATASHEET_MAX_EDGES,
+            });
+        }
+        for (name, v) in [
+            ("presets", self.presets),
+            ("curve_points", self.curve_points),
+            ("path_points", self.path_points),
+        ] {
+            if v > DATASHEET_MAX_POINTS {
+                return Err(Error::TooLarge {
+                    name,
+                    requested: v,
+                    max: DATASHEET_MAX_POINTS,
                 });
             }
         }
@@ -251,7 +294,10 @@ impl PartialOrd for Node {
 /// points where no equilibrium inside the design's domain is found are skipped.
 ///
 /// # Errors
-/// [`DatasheetSpec::validate`] errors; [`Error::EmptyRange`] when no grid point is valid.
+/// [`DatasheetSpec::validate`] errors; [`Error::EmptyRange`] when no grid point is valid;
+/// [`Error::NonFiniteDerived`] when an energy of the sheet overflows. Newton is bounded
+/// (50 steps per grid point; a point that does not converge is skipped), and so are the grid
+/// ([`DATASHEET_MAX_POINTS`]) and the path search ([`DATASHEET_MAX_EDGES`]).
 ///
 /// # Panics
 /// If `spec.q_box` does not have `n` entries.
@@ -468,6 +514,12 @@ pub fn datasheet<D: VsaDesign>(design: &D, spec: &DatasheetSpec) -> Result<Datas
         }
     }
     let cheapest = dist[i_max].is_finite().then_some(dist[i_max]);
+    let net_energy = work(h_of(i_max) - h_of(i_min), r_of(i_max) - r_start);
+    // energies of a huge design (or a huge held load times a displacement) may overflow
+    check_finite_vec(
+        "datasheet energy",
+        &[max_energy, net_energy, naive.unwrap_or(0.0)],
+    )?;
     Ok(Datasheet {
         design: design.name().to_string(),
         spec: spec.clone(),
@@ -478,7 +530,7 @@ pub fn datasheet<D: VsaDesign>(design: &D, spec: &DatasheetSpec) -> Result<Datas
         stiffness_change: StiffnessChangeCost {
             q_start: qa,
             q_end: qb,
-            net_energy: work(h_of(i_max) - h_of(i_min), r_of(i_max) - r_start),
+            net_energy,
             naive_path: naive,
             cheapest_path: cheapest,
         },

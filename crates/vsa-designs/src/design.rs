@@ -144,7 +144,8 @@ fn lift<D: DualScalar>(x: &[f64]) -> Vec<D> {
     x.iter().map(|&v| D::from(v)).collect()
 }
 
-fn check_finite_vec(name: &'static str, v: &[f64]) -> Result<()> {
+/// `Err(NonFiniteDerived)` unless every entry of `v` is finite.
+pub(crate) fn check_finite_vec(name: &'static str, v: &[f64]) -> Result<()> {
     for &x in v {
         if !x.is_finite() {
             return Err(Error::NonFiniteDerived { name, value: x });
@@ -424,6 +425,7 @@ pub trait VsaDesign {
         check_finite_vec("∂B/∂q", db_dq.as_slice())?;
         check_finite_vec("∂B/∂r", db_dr.as_slice())?;
         let tau = -(a.transpose() * &e_s);
+        check_finite_vec("τ", tau.as_slice())?;
         Ok(Evaluation {
             s,
             a,

@@ -108,6 +108,17 @@ pub enum Error {
         /// Upper bound.
         hi: f64,
     },
+    /// A requested size (grid points, iterations) exceeds the crate's bound, so the
+    /// computation would not fit in memory or time.
+    #[error("`{name}` = {requested} exceeds the bound {max}")]
+    TooLarge {
+        /// What was too large.
+        name: &'static str,
+        /// The size requested (saturated at `usize::MAX`).
+        requested: usize,
+        /// The bound.
+        max: usize,
+    },
     /// An error from `phs-core`.
     #[error(transparent)]
     Phs(#[from] phs_core::Error),

@@ -5,8 +5,9 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::design::{Configuration, VsaDesign};
+use crate::design::{Configuration, VsaDesign, check_finite_vec};
 use crate::error::{Error, Result, ensure_finite};
+use crate::linalg;
 
 /// Relative threshold below which the stiffness metric `M` counts as singular: its smallest
 /// eigenvalue must exceed `METRIC_RTOL · max(1, λ_max)` (round-off of an `m × m` symmetric
@@ -84,8 +85,13 @@ pub fn m_frame(metric: &DMatrix<f64>, b: &DVector<f64>) -> Result<MFrame> {
     for &v in metric.iter().chain(b.iter()) {
         ensure_finite("M or B", v)?;
     }
-    let sym = (metric + metric.transpose()) * 0.5;
-    let eig = sym.clone().symmetric_eigenvalues();
+    if m == 0 {
+        // no springs: im B is not a line
+        return Err(Error::OutputDecoupled { norm: 0.0 });
+    }
+    // halve before adding: entries near f64::MAX must not overflow
+    let sym = metric * 0.5 + metric.transpose() * 0.5;
+    let eig = linalg::symmetric_eigenvalues(&sym)?;
     let (lo, hi) = (eig.min(), eig.max());
     if lo <= METRIC_RTOL * hi.max(1.0) {
         return Err(Error::SingularMetric { min_eigenvalue: lo });
@@ -115,6 +121,12 @@ pub fn m_frame(metric: &DMatrix<f64>, b: &DVector<f64>) -> Result<MFrame> {
     }
     let s_b = DMatrix::from_columns(&cols);
     let s_b_inv = s_b.transpose() * &sym;
+    // M-norms that overflow (entries of M or B near f64::MAX) or underflow leave ∞/NaN here
+    if cols.len() != m {
+        return Err(Error::SingularMetric { min_eigenvalue: lo });
+    }
+    check_finite_vec("S_b", s_b.as_slice())?;
+    check_finite_vec("S_b⁻¹", s_b_inv.as_slice())?;
     Ok(MFrame { s_b, s_b_inv })
 }
 
@@ -164,7 +176,14 @@ impl PowerFlows {
                 scale: self.scale,
             });
         }
-        Ok(self.p_perp / self.p_c)
+        let mu = self.p_perp / self.p_c;
+        if !mu.is_finite() {
+            return Err(Error::NoControlPower {
+                p_c: self.p_c,
+                scale: self.scale,
+            });
+        }
+        Ok(mu)
     }
 
     /// `P_C∥ + P_C⊥ − P_C` (W): zero up to round-off (power continuity of the change of
@@ -216,6 +235,10 @@ pub fn power_flows<D: VsaDesign>(
     // `+ 0.0` turns the −0.0 of an empty sum (m = 1) into 0.0
     let p_perp = -(1..dh_b.len()).map(|i| dh_b[i] * s_dot_q_b[i]).sum::<f64>() + 0.0;
     let scale = e_s.norm() * a.norm() * q_dot.norm();
+    for v in [s_dot_q.as_slice(), s_dot_q_b.as_slice(), dh_b.as_slice()] {
+        check_finite_vec("power flows", v)?;
+    }
+    check_finite_vec("power flows", &[p_c, p_parallel, p_perp, scale])?;
     Ok(PowerFlows {
         frame,
         s_dot_q,
@@ -243,7 +266,9 @@ pub fn equilibrium_position<D: VsaDesign>(design: &D, c: &Configuration) -> Resu
             stiffness: e.stiffness,
         });
     }
-    Ok(c.r() + e.force / e.stiffness)
+    let r_eq = c.r() + e.force / e.stiffness;
+    check_finite_vec("r_eq", &[r_eq])?;
+    Ok(r_eq)
 }
 
 /// The Jacobian `∂(r_eq, K)/∂q` (2 × n) of the equilibrium position and the apparent stiffness
@@ -262,13 +287,15 @@ pub fn rate_jacobian<D: VsaDesign>(design: &D, c: &Configuration) -> Result<DMat
         return Err(Error::ZeroStiffness { stiffness: k });
     }
     let n = c.q().len();
-    Ok(DMatrix::from_fn(2, n, |i, j| {
+    let j = DMatrix::from_fn(2, n, |i, j| {
         if i == 0 {
             e.force_gradient_q[j] / k - e.force * e.stiffness_gradient_q[j] / (k * k)
         } else {
             e.stiffness_gradient_q[j]
         }
-    }))
+    });
+    check_finite_vec("∂(r_eq, K)/∂q", j.as_slice())?;
+    Ok(j)
 }
 
 /// The control rate `q̇` that achieves a desired equilibrium-position rate `ṙ` and stiffness
@@ -300,19 +327,27 @@ pub fn velocity_for<D: VsaDesign>(
     ensure_finite("r_dot", r_dot)?;
     ensure_finite("k_dot", k_dot)?;
     let j = rate_jacobian(design, c)?;
-    let svd = j.clone().svd(true, true);
-    let sv = &svd.singular_values;
-    let (smax, smin) = (sv.max(), sv.min());
-    if sv.len() < 2 || smin <= INVERSE_RTOL * smax {
+    if j.ncols() < 2 {
+        // fewer than two internal degrees of freedom cannot set two targets
         return Err(Error::InverseSingular {
-            min_singular_value: if sv.len() < 2 { 0.0 } else { smin },
+            min_singular_value: 0.0,
         });
     }
-    let target = DVector::from_vec(vec![r_dot, k_dot]);
+    // J = scale · Js (scale = 1 for ordinary entries): J q̇ = t  ⇔  Js q̇ = t / scale
+    let (svd, scale) = linalg::svd(&j, true, true)?;
+    let sv = &svd.singular_values;
+    let (smax, smin) = (sv.max(), sv.min());
+    if smin <= INVERSE_RTOL * smax {
+        return Err(Error::InverseSingular {
+            min_singular_value: smin * scale,
+        });
+    }
+    let target = DVector::from_vec(vec![r_dot, k_dot]) / scale;
     let x = svd
         .solve(&target, INVERSE_RTOL * smax)
         .map_err(|_| Error::InverseSingular {
-            min_singular_value: smin,
+            min_singular_value: smin * scale,
         })?;
+    check_finite_vec("q̇", x.as_slice())?;
     Ok(x)
 }

@@ -7,13 +7,15 @@ mod design;
 mod designs;
 mod error;
 mod flows;
+mod linalg;
 mod load;
 pub mod printed;
 mod stiffness_port;
 
 pub use analysis::{EfficiencyReport, KERNEL_RTOL, efficiency_report};
 pub use datasheet::{
-    CurvePoint, Datasheet, DatasheetSpec, ForceDeflectionCurve, StiffnessChangeCost, datasheet,
+    CurvePoint, DATASHEET_MAX_EDGES, DATASHEET_MAX_POINTS, Datasheet, DatasheetSpec,
+    ForceDeflectionCurve, StiffnessChangeCost, datasheet,
 };
 pub use design::{Configuration, Dims, DualScalar, Evaluation, VsaDesign};
 pub use designs::{
