@@ -60,6 +60,14 @@ pub enum Error {
         /// The scalar articulated inertia `D = Sᵀ Iᴬ S`.
         d: f64,
     },
+    /// An iterative computation did not converge within its bound.
+    #[error("{what} did not converge in {iterations} iterations")]
+    NoConvergence {
+        /// What was computed.
+        what: &'static str,
+        /// The iteration bound.
+        iterations: usize,
+    },
     /// An integrator failed.
     #[error("integrator: {0}")]
     Integrator(#[from] phs_core::Error),

@@ -2,7 +2,7 @@
 
 use std::f64::consts::TAU;
 
-use nalgebra::{Isometry3, Matrix3, Point3, Translation3, Unit, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Isometry3, Matrix3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use phs_core::ode::{
     Direction, EventFunctions, Method, OdeSystem, Record, SolverOptions, StopReason, solve,
 };
@@ -11,11 +11,14 @@ use screw_zmp::{GroundPlane, PointContact, ZmpOptions, center_of_pressure};
 use crate::cpg::{Cpg, CpgCommand, CpgParams, HipMap, HipTarget, MAX_CPG_DIM, OscillatorModel};
 use crate::error::{in_range, non_negative, positive};
 use crate::gait::{LEG_COUNT, Leg};
-use crate::multibody::{Base, Body, JointKind, JointSpring, Kinematics, Multibody, RigidInertia};
+use crate::multibody::{
+    Base, Body, JointKind, JointSpring, Multibody, RhsScratch, RigidInertia, with_rhs_scratch,
+};
 use crate::{Error, Result};
 
 /// The three leg concepts of report §2.3.2 (Figures 2.16–2.18).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum LegConcept {
     /// Concept 1 (Fig. 2.16): two segments joined by a passive prismatic spring–damper, a 3D
     /// SLIP leg. Passive DOF: 1.
@@ -46,6 +49,7 @@ impl LegConcept {
 /// plane (translations along the leg's x and z axes, rotation about its y axis) with springs
 /// and dampers.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DecouplerParams {
     /// Translational stiffness (N/m), default 5000.
     pub stiffness: f64,
@@ -71,6 +75,7 @@ impl Default for DecouplerParams {
 /// Servo-like PD position control of the hip DOF:
 /// `τ = clamp(k_p (q_d − q) + k_d (q̇_d − q̇), ±τ_max)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ServoParams {
     /// Proportional gain k_p (N·m/rad), default 20.
     pub kp: f64,
@@ -110,6 +115,7 @@ impl Default for ServoParams {
 /// The regularisation replaces stick–slip by a steep viscous law below the slip velocity v_s:
 /// see `docs/models/hexapod.md`.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ContactParams {
     /// Normal stiffness k (N/m), default 2·10⁴.
     pub stiffness: f64,
@@ -135,6 +141,7 @@ impl Default for ContactParams {
 /// Parameters of the hexapod (SI units). Defaults: a 3 kg robot (report §2.3.3) with a
 /// 2.4 kg main body and six 0.1 kg legs of 0.2 m.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct HexapodParams {
     /// Leg concept.
     pub concept: LegConcept,
@@ -633,8 +640,10 @@ impl Hexapod {
         (f, diss, 0.5 * c.stiffness * delta * delta)
     }
 
-    /// Everything the right-hand side and the diagnostics need at one state.
-    fn evaluate(&self, t: f64, x: &[f64], dx: &mut [f64]) -> Eval {
+    /// Everything the right-hand side and the diagnostics need at one state, computed in the
+    /// buffers of `scratch` (kinematics left in `scratch.kin`; nothing is allocated once the
+    /// buffers have grown to the model's size).
+    fn evaluate(&self, t: f64, x: &[f64], dx: &mut [f64], scratch: &mut RhsScratch) -> Eval {
         let (nq, v_end, c_end, _) = self.offsets();
         let (pos, rest) = x.split_at(nq);
         let (vel, rest) = rest.split_at(v_end - nq);
@@ -648,8 +657,9 @@ impl Hexapod {
         }
         let targets = self.map.targets(&self.cpg, cpg_x, &dx[v_end..c_end]);
         // joint torques
-        let mut tau = vec![0.0; n];
-        self.mb.passive_torques(pos, vel, &mut tau);
+        scratch.prepare(n);
+        let RhsScratch { kin, tau, f_ext } = scratch;
+        self.mb.passive_torques(pos, vel, tau);
         let s = &self.params.servo;
         let mut p_act = 0.0;
         let mut p_act_pos = 0.0;
@@ -684,23 +694,23 @@ impl Hexapod {
             }
         }
         // contacts
-        let kin = self.mb.kinematics(pos, vel);
-        let mut f_ext = vec![Vector6::zeros(); n + 1];
+        self.mb.kinematics_into(pos, vel, kin);
+        let kin = &*kin;
         let mut p_contact = 0.0;
         let mut v_contact = 0.0;
         let mut forces = [Vector3::zeros(); LEG_COUNT];
         let mut feet = [Point3::origin(); LEG_COUNT];
         for i in 0..LEG_COUNT {
             let b = self.foot_body[i];
-            let p = self.mb.point_position(&kin, b, &self.foot_point[i]);
-            let v = self.mb.point_velocity(&kin, b, &self.foot_point[i]);
+            let p = self.mb.point_position(kin, b, &self.foot_point[i]);
+            let v = self.mb.point_velocity(kin, b, &self.foot_point[i]);
             let (f, diss, vc) = self.contact(&p, &v);
             feet[i] = p;
             forces[i] = f;
             if f != Vector3::zeros() || vc > 0.0 {
                 f_ext[b] += self
                     .mb
-                    .wrench_of_point_force(&kin, b, &self.foot_point[i], &f);
+                    .wrench_of_point_force(kin, b, &self.foot_point[i], &f);
                 p_contact += diss;
                 v_contact += vc;
             }
@@ -709,7 +719,7 @@ impl Hexapod {
             let (dpos, d_rest) = dx.split_at_mut(nq);
             self.mb.position_rate(pos, vel, dpos);
             self.mb
-                .forward_dynamics_with(&kin, pos, vel, &tau, &f_ext, &mut d_rest[..v_end - nq]);
+                .forward_dynamics_with(kin, pos, vel, tau, f_ext, &mut d_rest[..v_end - nq]);
         }
         let l = &mut dx[c_end..];
         l[0] = p_act_pos;
@@ -721,7 +731,6 @@ impl Hexapod {
         l[6] = p_spring_leg.iter().map(|p| p.max(0.0)).sum();
         l[7] = p_spring_leg.iter().map(|p| (-p).max(0.0)).sum();
         Eval {
-            kin,
             forces,
             feet,
             contact_energy: v_contact,
@@ -731,13 +740,14 @@ impl Hexapod {
     /// The energy ledger at state `x` (time `t`).
     pub fn ledger(&self, t: f64, x: &[f64]) -> Ledger {
         let mut dx = vec![0.0; x.len()];
-        let ev = self.evaluate(t, x, &mut dx);
+        let mut scratch = RhsScratch::default();
+        let ev = self.evaluate(t, x, &mut dx, &mut scratch);
         let (nq, _, c_end, _) = self.offsets();
         let l = &x[c_end..];
         Ledger {
             t,
-            kinetic: self.mb.kinetic_energy(&ev.kin),
-            potential: self.mb.potential_energy(&ev.kin),
+            kinetic: self.mb.kinetic_energy(&scratch.kin),
+            potential: self.mb.potential_energy(&scratch.kin),
             joint_springs: self.mb.spring_energy(&x[..nq]),
             contact_springs: ev.contact_energy,
             actuator_positive: l[0],
@@ -754,8 +764,9 @@ impl Hexapod {
     /// One recorded sample at state `x`.
     fn sample(&self, t: f64, x: &[f64]) -> Sample {
         let mut dx = vec![0.0; x.len()];
-        let ev = self.evaluate(t, x, &mut dx);
-        let pose = ev.kin.pose[0];
+        let mut scratch = RhsScratch::default();
+        let ev = self.evaluate(t, x, &mut dx, &mut scratch);
+        let pose = scratch.kin.pose[0];
         let r = pose.rotation.to_rotation_matrix();
         let r = r.matrix();
         let (nq, _, _, _) = self.offsets();
@@ -871,7 +882,6 @@ impl Hexapod {
 }
 
 struct Eval {
-    kin: Kinematics,
     forces: [Vector3<f64>; LEG_COUNT],
     feet: [Point3<f64>; LEG_COUNT],
     contact_energy: f64,
@@ -883,7 +893,9 @@ impl OdeSystem for Hexapod {
     }
 
     fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
-        self.evaluate(t, x, dx);
+        with_rhs_scratch(|scratch| {
+            self.evaluate(t, x, dx, scratch);
+        });
     }
 }
 
@@ -909,6 +921,7 @@ impl EventFunctions for FallEvents<'_> {
 
 /// Options of [`Hexapod::run`].
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RunOptions {
     /// Simulated time (s), default 4.
     pub duration: f64,
@@ -986,6 +999,7 @@ impl RunOptions {
 
 /// How a run ended.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum RunOutcome {
     /// The whole duration was simulated.
     Completed,
@@ -1000,6 +1014,7 @@ pub enum RunOutcome {
 
 /// Why a hexapod fell.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum FallCause {
     /// The body centre came below the fall height.
     BodyOnGround {
@@ -1015,6 +1030,7 @@ pub enum FallCause {
 
 /// One recorded sample of a run.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Sample {
     /// Time (s).
     pub t: f64,
@@ -1039,6 +1055,7 @@ pub struct Sample {
 
 /// The energy ledger of a run up to time `t` (J): storages at `t`, flows integrated from 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Ledger {
     /// Time (s).
     pub t: f64,
@@ -1089,6 +1106,7 @@ impl Ledger {
 
 /// Gait metrics over the measurement window of a completed run.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Metrics {
     /// Mean forward velocity (m/s): body x displacement over the window duration.
     pub forward_velocity: f64,
@@ -1169,6 +1187,7 @@ impl Metrics {
 
 /// The result of [`Hexapod::run`].
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RunResult {
     /// How the run ended.
     pub outcome: RunOutcome,

@@ -1,9 +1,11 @@
 //! Reduced-coordinate rigid multibody dynamics: a tree of 1-DOF joints on a fixed or floating
 //! base, solved by Featherstone's articulated-body algorithm (see [`Multibody`]).
 
+use std::cell::RefCell;
+
 use nalgebra::{
-    Isometry3, Matrix3, Matrix6, Point3, Quaternion, Translation3, Unit, UnitQuaternion, Vector3,
-    Vector6,
+    Isometry3, Matrix3, Matrix6, Point3, Quaternion, SymmetricEigen, Translation3, Unit,
+    UnitQuaternion, Vector3, Vector6,
 };
 use phs_core::ode::OdeSystem;
 use screw_zmp::{adjoint_matrix, coadjoint_matrix};
@@ -13,6 +15,16 @@ use crate::{Error, Result};
 
 /// Standard gravity (m/s²).
 pub const STANDARD_GRAVITY: f64 = 9.81;
+
+/// Iteration bound of the eigenvalue problem that checks a rotational inertia (3×3: a few
+/// sweeps converge; the bound only stops a pathological input).
+const EIGEN_MAX_ITERATIONS: usize = 1000;
+/// Relative round-off admitted in the triangle inequality of the principal moments (a thin
+/// rod or a flat plate satisfies it with equality).
+const TRIANGLE_RTOL: f64 = 1e-9;
+/// Admitted deviation of a joint axis or placement quaternion from unit norm (round-off of a
+/// normalisation is ~1e-16).
+const UNIT_NORM_TOL: f64 = 1e-9;
 
 /// Mass properties of a rigid body in its own frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,37 +41,89 @@ impl RigidInertia {
     /// Checked constructor.
     ///
     /// # Errors
-    /// [`Error::NonFinite`], [`Error::NonPositive`] for a non-positive mass or a rotational
-    /// inertia that is not symmetric positive definite (reported as its smallest principal
-    /// moment, `name = "principal inertia"`).
+    /// As [`RigidInertia::validate`].
     pub fn new(mass: f64, com: Vector3<f64>, inertia_com: Matrix3<f64>) -> Result<Self> {
-        positive("mass", mass)?;
-        for &c in com.iter() {
+        let r = Self {
+            mass,
+            com,
+            inertia_com,
+        };
+        r.validate()?;
+        Ok(r)
+    }
+
+    /// Check the fields (also for a value built as a struct literal; [`Multibody::new`]
+    /// checks every body with it).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for non-finite entries or a spatial inertia that overflows
+    /// (`m [c][c]ᵀ` beyond `f64::MAX`, `name = "spatial inertia"`); [`Error::NonPositive`]
+    /// for a non-positive mass, an asymmetric rotational inertia (`name = "inertia symmetry"`),
+    /// one that is not positive definite (its smallest principal moment,
+    /// `name = "principal inertia"`), or principal moments `I₁ ≤ I₂ ≤ I₃` that violate the
+    /// triangle inequality `I₁ + I₂ ≥ I₃` of every rigid mass distribution
+    /// (`name = "principal inertia triangle inequality"`, value `I₁ + I₂ − I₃`).
+    ///
+    /// # Examples
+    /// ```
+    /// use hexapod_cpg::RigidInertia;
+    /// use nalgebra::{Matrix3, Vector3};
+    /// // a "body" with principal moments 1, 1, 3 kg·m² does not exist (1 + 1 < 3)
+    /// let bad = RigidInertia::new(1.0, Vector3::zeros(), Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 3.0)));
+    /// assert!(bad.is_err());
+    /// ```
+    pub fn validate(&self) -> Result<()> {
+        positive("mass", self.mass)?;
+        for &c in self.com.iter() {
             finite("com", c)?;
         }
-        for &c in inertia_com.iter() {
+        for &c in self.inertia_com.iter() {
             finite("inertia", c)?;
         }
-        let asym = (inertia_com - inertia_com.transpose()).amax();
-        if asym > 1e-12 * inertia_com.amax() {
+        let i = &self.inertia_com;
+        let asym = (i - i.transpose()).amax();
+        if asym > 1e-12 * i.amax() {
             return Err(Error::NonPositive {
                 name: "inertia symmetry",
                 value: -asym,
             });
         }
-        let ev = inertia_com.symmetric_eigenvalues();
-        let min = ev.min();
-        if min <= 0.0 {
+        // principal moments of the inertia scaled to max |I_ij| = 1 (no overflow), by a
+        // bounded Jacobi iteration (nalgebra's `symmetric_eigenvalues` iterates without bound)
+        let scale = i.amax();
+        let principal = if scale > 0.0 {
+            SymmetricEigen::try_new(i / scale, f64::EPSILON, EIGEN_MAX_ITERATIONS)
+                .map(|e| e.eigenvalues * scale)
+        } else {
+            Some(Vector3::zeros())
+        };
+        let Some(mut p) = principal else {
+            return Err(Error::NoConvergence {
+                what: "principal moments of inertia",
+                iterations: EIGEN_MAX_ITERATIONS,
+            });
+        };
+        p.as_mut_slice().sort_by(f64::total_cmp);
+        if p[0].is_nan() || p[0] <= 0.0 {
             return Err(Error::NonPositive {
                 name: "principal inertia",
-                value: min,
+                value: p[0],
             });
         }
-        Ok(Self {
-            mass,
-            com,
-            inertia_com,
-        })
+        let slack = p[0] + p[1] - p[2];
+        if slack.is_nan() || slack < -TRIANGLE_RTOL * p[2] {
+            return Err(Error::NonPositive {
+                name: "principal inertia triangle inequality",
+                value: slack,
+            });
+        }
+        if let Some(&v) = self.spatial().iter().find(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                name: "spatial inertia",
+                value: v,
+            });
+        }
+        Ok(())
     }
 
     /// A solid cuboid of the given mass (kg) and edge lengths (m) centred at `com`.
@@ -149,14 +213,24 @@ impl JointSpring {
     /// # Errors
     /// [`Error::NonFinite`], [`Error::OutOfRange`] for negative stiffness or damping.
     pub fn new(stiffness: f64, damping: f64, rest: f64) -> Result<Self> {
-        non_negative("joint stiffness", stiffness)?;
-        non_negative("joint damping", damping)?;
-        finite("joint rest", rest)?;
-        Ok(Self {
+        let s = Self {
             stiffness,
             damping,
             rest,
-        })
+        };
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Check the fields (also for a value built as a struct literal).
+    ///
+    /// # Errors
+    /// As [`JointSpring::new`].
+    pub fn validate(&self) -> Result<()> {
+        non_negative("joint stiffness", self.stiffness)?;
+        non_negative("joint damping", self.damping)?;
+        finite("joint rest", self.rest)?;
+        Ok(())
     }
 }
 
@@ -215,7 +289,7 @@ pub struct Multibody {
 }
 
 /// World poses and body-coordinate twists of all bodies (index 0 = base).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Default)]
 pub struct Kinematics {
     /// `X_WB_i`: pose of body i in the world.
     pub pose: Vec<Isometry3<f64>>,
@@ -227,11 +301,39 @@ impl Multibody {
     /// A model from its base and bodies, with gravity `g_W` (m/s², world frame).
     ///
     /// # Errors
-    /// [`Error::Model`] if a parent index does not precede its body; [`Error::NonFinite`] for
-    /// non-finite placements or gravity.
+    /// [`Error::Model`] if a parent index does not precede its body or a joint axis or
+    /// placement rotation is not a unit vector / unit quaternion (to 1e-9); [`Error::NonFinite`]
+    /// for non-finite placements, axes or gravity; the errors of [`RigidInertia::validate`]
+    /// (base and every body) and [`JointSpring::validate`].
     pub fn new(base: Base, bodies: Vec<Body>, gravity: Vector3<f64>) -> Result<Self> {
         for &g in gravity.iter() {
             finite("gravity", g)?;
+        }
+        if let Base::Floating(r) = &base {
+            r.validate()?;
+        }
+        for (k, b) in bodies.iter().enumerate() {
+            b.inertia.validate()?;
+            b.spring.validate()?;
+            for &a in b.axis.iter() {
+                finite("joint axis", a)?;
+            }
+            let unit = |n: f64| (n - 1.0).abs() <= UNIT_NORM_TOL;
+            if !unit(b.axis.norm()) {
+                return Err(Error::Model {
+                    body: k + 1,
+                    problem: "joint axis is not a unit vector",
+                });
+            }
+            for &v in b.placement.rotation.coords.iter() {
+                finite("placement", v)?;
+            }
+            if !unit(b.placement.rotation.coords.norm()) {
+                return Err(Error::Model {
+                    body: k + 1,
+                    problem: "placement rotation is not a unit quaternion",
+                });
+            }
         }
         for (k, b) in bodies.iter().enumerate() {
             let i = k + 1;
@@ -366,12 +468,29 @@ impl Multibody {
     /// If `pos`/`vel` have the wrong lengths.
     #[track_caller]
     pub fn kinematics(&self, pos: &[f64], vel: &[f64]) -> Kinematics {
+        let n = self.joint_count();
+        let mut kin = Kinematics {
+            pose: Vec::with_capacity(n + 1),
+            twist: Vec::with_capacity(n + 1),
+        };
+        self.kinematics_into(pos, vel, &mut kin);
+        kin
+    }
+
+    /// As [`Multibody::kinematics`], written into `kin` (its vectors are cleared and refilled;
+    /// once they have the capacity n + 1 nothing is allocated).
+    ///
+    /// # Panics
+    /// If `pos`/`vel` have the wrong lengths.
+    #[track_caller]
+    pub fn kinematics_into(&self, pos: &[f64], vel: &[f64], kin: &mut Kinematics) {
         assert_eq!(pos.len(), self.nq(), "position length");
         assert_eq!(vel.len(), self.nv(), "velocity length");
         let n = self.joint_count();
         let (jo, jv) = (self.joint_offset(), self.joint_velocity_offset());
-        let mut pose = Vec::with_capacity(n + 1);
-        let mut twist = Vec::with_capacity(n + 1);
+        let (pose, twist) = (&mut kin.pose, &mut kin.twist);
+        pose.clear();
+        twist.clear();
         pose.push(self.base_pose(pos));
         twist.push(if self.is_floating() {
             Vector6::from_column_slice(&vel[0..6])
@@ -382,10 +501,11 @@ impl Multibody {
             let b = &self.bodies[i - 1];
             let x_pi = self.joint_pose(i, pos[jo + i - 1]);
             let m = adjoint_matrix(&x_pi.inverse());
-            pose.push(pose[b.parent] * x_pi);
-            twist.push(m * twist[b.parent] + self.motion_subspace(i) * vel[jv + i - 1]);
+            let p = pose[b.parent] * x_pi;
+            pose.push(p);
+            let v = m * twist[b.parent] + self.motion_subspace(i) * vel[jv + i - 1];
+            twist.push(v);
         }
-        Kinematics { pose, twist }
     }
 
     /// Passive joint torques/forces `τ_i = −k (q − q_rest) − c q̇` into `tau` (length n).
@@ -531,13 +651,49 @@ impl Multibody {
         assert_eq!(tau.len(), n, "tau length");
         assert_eq!(f_ext.len(), n + 1, "f_ext length");
         assert_eq!(acc.len(), self.nv(), "acc length");
+        ABA_SCRATCH.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut scratch) => self.articulated_body(&mut scratch, kin, pos, vel, tau, f_ext, acc),
+            // re-entered on this thread (not done by this crate): a fresh scratch
+            Err(_) => {
+                self.articulated_body(&mut AbaScratch::default(), kin, pos, vel, tau, f_ext, acc)
+            }
+        });
+    }
+
+    /// The three passes of the articulated-body algorithm (Featherstone 2008, Table 7.1) in
+    /// the preallocated scratch `s` (cleared and refilled; no allocation once it has grown to
+    /// n + 1 bodies).
+    fn articulated_body(
+        &self,
+        s: &mut AbaScratch,
+        kin: &Kinematics,
+        pos: &[f64],
+        vel: &[f64],
+        tau: &[f64],
+        f_ext: &[Vector6<f64>],
+        acc: &mut [f64],
+    ) {
+        let n = self.joint_count();
         let jo = self.joint_offset();
         let jv = self.joint_velocity_offset();
-        let mut xm = Vec::with_capacity(n + 1); // Ad(X_iλ): parent → body twists
+        let AbaScratch {
+            xm,
+            ia,
+            pa,
+            c,
+            u_vec,
+            d,
+            u,
+            a,
+        } = s;
+        // Ad(X_iλ): parent → body twists
+        xm.clear();
         xm.push(Matrix6::identity());
-        let mut ia = self.spatial.clone();
-        let mut pa = Vec::with_capacity(n + 1);
-        let mut c = vec![Vector6::zeros(); n + 1];
+        ia.clear();
+        ia.extend_from_slice(&self.spatial);
+        pa.clear();
+        c.clear();
+        c.resize(n + 1, Vector6::zeros());
         for i in 0..=n {
             if i > 0 {
                 xm.push(adjoint_matrix(
@@ -555,9 +711,12 @@ impl Multibody {
             }
             pa.push(p);
         }
-        let mut u_vec = vec![Vector6::zeros(); n + 1];
-        let mut d = vec![0.0; n + 1];
-        let mut u = vec![0.0; n + 1];
+        u_vec.clear();
+        u_vec.resize(n + 1, Vector6::zeros());
+        d.clear();
+        d.resize(n + 1, 0.0);
+        u.clear();
+        u.resize(n + 1, 0.0);
         for i in (1..=n).rev() {
             let s = self.motion_subspace(i);
             let ui = ia[i] * s;
@@ -572,7 +731,8 @@ impl Multibody {
             d[i] = di;
             u[i] = uu;
         }
-        let mut a = vec![Vector6::zeros(); n + 1];
+        a.clear();
+        a.resize(n + 1, Vector6::zeros());
         if self.is_floating() {
             // Iᴬ_0 is positive definite (the base has mass): Cholesky cannot fail; fall back to
             // LU only on round-off.
@@ -641,11 +801,67 @@ impl OdeSystem for Multibody {
         let (pos, vel) = x.split_at(self.nq());
         let (dpos, dvel) = dx.split_at_mut(self.nq());
         self.position_rate(pos, vel, dpos);
-        let mut tau = vec![0.0; self.joint_count()];
-        self.passive_torques(pos, vel, &mut tau);
-        let f = vec![Vector6::zeros(); self.joint_count() + 1];
-        self.forward_dynamics(pos, vel, &tau, &f, dvel);
+        with_rhs_scratch(|s| {
+            s.prepare(self.joint_count());
+            self.passive_torques(pos, vel, &mut s.tau);
+            self.kinematics_into(pos, vel, &mut s.kin);
+            self.forward_dynamics_with(&s.kin, pos, vel, &s.tau, &s.f_ext, dvel);
+        });
     }
+}
+
+/// Scratch of the articulated-body algorithm: spatial transforms, articulated inertias and
+/// bias forces, velocity-product terms and the joint-space quantities `U`, `D`, `u`, and the
+/// body accelerations (index 0 = base). One per thread ([`ABA_SCRATCH`]), grown on first
+/// use, reused after: the forward dynamics allocates nothing per call. The arithmetic is the
+/// same whatever the scratch held before, so results are bitwise the same on every thread.
+#[derive(Clone, Debug, Default)]
+struct AbaScratch {
+    xm: Vec<Matrix6<f64>>,
+    ia: Vec<Matrix6<f64>>,
+    pa: Vec<Vector6<f64>>,
+    c: Vec<Vector6<f64>>,
+    u_vec: Vec<Vector6<f64>>,
+    d: Vec<f64>,
+    u: Vec<f64>,
+    a: Vec<Vector6<f64>>,
+}
+
+thread_local! {
+    /// The per-thread scratch of [`Multibody::forward_dynamics_with`].
+    static ABA_SCRATCH: RefCell<AbaScratch> = RefCell::new(AbaScratch::default());
+    /// The per-thread scratch of the right-hand sides ([`with_rhs_scratch`]).
+    static RHS_SCRATCH: RefCell<RhsScratch> = RefCell::new(RhsScratch::default());
+}
+
+/// Buffers of a right-hand side evaluation: kinematics, joint forces and external wrenches.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct RhsScratch {
+    /// Poses and twists of the bodies.
+    pub(crate) kin: Kinematics,
+    /// Joint forces (length n).
+    pub(crate) tau: Vec<f64>,
+    /// External body wrenches (length n + 1), zeroed by [`RhsScratch::prepare`].
+    pub(crate) f_ext: Vec<Vector6<f64>>,
+}
+
+impl RhsScratch {
+    /// Size the buffers for n joints: `tau` of length n (values left for the caller to
+    /// overwrite), `f_ext` of length n + 1 set to zero.
+    pub(crate) fn prepare(&mut self, n: usize) {
+        self.tau.resize(n, 0.0);
+        self.f_ext.clear();
+        self.f_ext.resize(n + 1, Vector6::zeros());
+    }
+}
+
+/// Run `f` with this thread's right-hand-side scratch (a fresh one if it is already in use,
+/// i.e. on re-entry).
+pub(crate) fn with_rhs_scratch<R>(f: impl FnOnce(&mut RhsScratch) -> R) -> R {
+    RHS_SCRATCH.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut s) => f(&mut s),
+        Err(_) => f(&mut RhsScratch::default()),
+    })
 }
 
 /// `[a]`: the cross-product matrix.
