@@ -3,13 +3,21 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::error::{Error, Result, ensure_positive};
+use crate::error::{Error, Result, ensure_finite, ensure_finite_derived, ensure_positive};
 use crate::field::ControlPoint;
 
 /// Relative threshold for `ker A`: a right singular direction of `A` is in the kernel when its
 /// singular value is `≤ KERNEL_RTOL · max(σ_max, 1)`; the same value as vsa-designs'
 /// `KERNEL_RTOL` (1e-10, far above the round-off of an `m × n` SVD with `n ≤ 10`).
 pub const KERNEL_RTOL: f64 = vsa_designs::KERNEL_RTOL;
+
+/// Upper bound on the QR sweeps of the SVD and eigen-decomposition of [`KernelSplit::new`]
+/// (nalgebra's defaults iterate without bound); `A` is a few rows, a few sweeps per value.
+const SPLIT_MAX_ITERATIONS: usize = 10_000;
+
+/// `max|A|` beyond `1e±150` makes [`KernelSplit::new`] decompose `A / max|A|` (entries squared
+/// inside the SVD would overflow or underflow).
+const SPLIT_RESCALE_ABOVE: f64 = 1e150;
 
 /// The force law `Ḟ = g_F(F_d, F) = k_F (F_d − F)`: first-order tracking of the desired output
 /// force with bandwidth `k_F` (1/s). The report leaves `g_F` open (section 5.1.2).
@@ -42,7 +50,8 @@ impl ForceLaw {
         self.gain
     }
 
-    /// `g_F(F_d, F) = k_F (F_d − F)` (N/s).
+    /// `g_F(F_d, F) = k_F (F_d − F)` (N/s). Plain arithmetic: NaN/±∞ inputs or an overflowing
+    /// product propagate (the control laws reject a non-finite demand).
     pub fn rate(&self, desired: f64, actual: f64) -> f64 {
         self.gain * (desired - actual)
     }
@@ -85,7 +94,8 @@ impl StiffnessLaw {
         self.gain
     }
 
-    /// `g_K(K_d, K) = k_K (K_d − K)`.
+    /// `g_K(K_d, K) = k_K (K_d − K)`. Plain arithmetic: non-finite input or overflow
+    /// propagates ([`stiffness_part`] rejects a non-finite result).
     pub fn rate(&self, stiffness: f64) -> f64 {
         self.gain * (self.target - stiffness)
     }
@@ -139,7 +149,9 @@ impl EnergyWeight {
         self.energy_scale
     }
 
-    /// `α = α₀ + max(H, 0)/E_α` for stored energy `H` (J).
+    /// `α = α₀ + max(H, 0)/E_α` for stored energy `H` (J). Always `≥ α₀ > 0`; a NaN energy
+    /// counts as 0 (`f64::max` ignores NaN), an overflowing ratio gives `+∞` (then
+    /// [`KernelSplit::inverse_metric`] blocks `D` entirely).
     pub fn alpha(&self, energy: f64) -> f64 {
         self.floor + energy.max(0.0) / self.energy_scale
     }
@@ -167,8 +179,9 @@ impl KernelSplit {
     /// The split for `A = Λ_{q*}` (m × n), from the eigen-decomposition of `AᵀA`.
     ///
     /// # Errors
-    /// [`Error::NoKernel`] unless `1 ≤ dim ker A < n` (Lemma 5.1.4); [`Error::NonFinite`] for a
-    /// non-finite `A`.
+    /// [`Error::NoKernel`] unless `1 ≤ dim ker A < n` (Lemma 5.1.4; also for an empty `A`:
+    /// no degree of freedom, or no spring); [`Error::NonFinite`] for a non-finite `A`;
+    /// [`Error::NotConverged`] if a (bounded) decomposition fails.
     pub fn new(a: &DMatrix<f64>) -> Result<Self> {
         let n = a.ncols();
         if let Some(&x) = a.iter().find(|x| !x.is_finite()) {
@@ -177,21 +190,52 @@ impl KernelSplit {
                 value: x,
             });
         }
+        if a.is_empty() {
+            // no internal degree of freedom (n = 0), or no spring (A has no rows: ker A = ℝⁿ)
+            return Err(Error::NoKernel {
+                kernel_dim: n,
+                dof: n,
+            });
+        }
         // Row space of A (= D) from the thin SVD; ker A is its orthogonal complement, taken
         // from the projector I − a²a²ᵀ whose eigenvalues are 0 or 1 (well separated).
-        let svd = a.clone().svd(false, true);
+        // Entries beyond 1e±150 are decomposed as A / max|A| (singular values scaled back), and
+        // entries 150 orders below the largest flushed to zero, so that the rotations of the SVD
+        // stay finite; ordinary matrices are decomposed unchanged.
+        let amax = a.amax();
+        let extreme = !(1.0 / SPLIT_RESCALE_ABOVE..=SPLIT_RESCALE_ABOVE).contains(&amax);
+        let tiny = |x: f64| x != 0.0 && x.abs() < amax / SPLIT_RESCALE_ABOVE;
+        let (decomposed, scale) = if amax > 0.0 && (extreme || a.iter().any(|&x| tiny(x))) {
+            (a.map(|x| if tiny(x) { 0.0 } else { x / amax }), amax)
+        } else {
+            (a.clone(), 1.0)
+        };
+        let svd = decomposed
+            .try_svd(false, true, f64::EPSILON, SPLIT_MAX_ITERATIONS)
+            .filter(|s| s.singular_values.iter().all(|x| x.is_finite()))
+            .ok_or(Error::NotConverged {
+                what: "SVD of A (ker A ⊕ D)",
+                t: f64::NAN,
+                residual: f64::NAN,
+            })?;
         let v_t = svd.v_t.as_ref().expect("v_t requested");
-        let smax = svd.singular_values.iter().fold(0.0_f64, |m, &x| m.max(x));
+        let singular_values = &svd.singular_values * scale;
+        let smax = singular_values.iter().fold(0.0_f64, |m, &x| m.max(x));
         let tol = KERNEL_RTOL * smax.max(1.0);
-        let dcomp: Vec<DVector<f64>> = (0..svd.singular_values.len())
-            .filter(|&i| svd.singular_values[i] > tol)
+        let dcomp: Vec<DVector<f64>> = (0..singular_values.len())
+            .filter(|&i| singular_values[i] > tol)
             .map(|i| v_t.row(i).transpose().into_owned())
             .collect();
         let mut projector = DMatrix::<f64>::identity(n, n);
         for d in &dcomp {
             projector -= d * d.transpose();
         }
-        let eig = projector.symmetric_eigen();
+        let eig = nalgebra::SymmetricEigen::try_new(projector, f64::EPSILON, SPLIT_MAX_ITERATIONS)
+            .ok_or(Error::NotConverged {
+                what: "eigen-decomposition of the projector onto ker A",
+                t: f64::NAN,
+                residual: f64::NAN,
+            })?;
         let ker: Vec<DVector<f64>> = (0..n)
             .filter(|&i| eig.eigenvalues[i] > 0.5)
             .map(|i| eig.eigenvectors.column(i).into_owned())
@@ -229,6 +273,9 @@ impl KernelSplit {
     }
 
     /// The inverse metric `g⁻¹ = a¹a¹ᵀ + α⁻¹ a²a²ᵀ` of (5.12) in canonical coordinates.
+    ///
+    /// `α` must be positive ([`EnergyWeight::alpha`] always is): `α = +∞` gives `a¹a¹ᵀ`, while
+    /// `α ≤ 0` or NaN give an indefinite or NaN matrix, which [`weighted_pinv`] rejects.
     pub fn inverse_metric(&self, alpha: f64) -> DMatrix<f64> {
         &self.kernel * self.kernel.transpose()
             + (&self.complement * self.complement.transpose()) / alpha
@@ -243,7 +290,12 @@ impl KernelSplit {
 /// with `g = I` it is the Moore–Penrose `V⁺ b = Vᵀ (V Vᵀ)⁻¹ b` of (5.8).
 ///
 /// # Errors
-/// [`Error::OutsideDomain`] if `V g⁻¹ Vᵀ` vanishes.
+/// [`Error::NonFinite`] for a non-finite `b`, `V` or `g⁻¹`; [`Error::OutsideDomain`] if
+/// `V g⁻¹ Vᵀ` vanishes (or is negative: `g⁻¹` not positive definite, or NaN after an
+/// overflow); [`Error::NonFiniteDerived`] if the result overflows.
+///
+/// # Panics
+/// If `inverse_metric` is not `n × n` for `n = v.len()` (a programmer error).
 ///
 /// # Examples
 /// ```
@@ -259,10 +311,14 @@ pub fn weighted_pinv(
     b: f64,
 ) -> Result<DVector<f64>> {
     assert_eq!(
-        inverse_metric.nrows(),
-        v.len(),
+        inverse_metric.shape(),
+        (v.len(), v.len()),
         "metric has the wrong dimension"
     );
+    ensure_finite("b", b)?;
+    for &x in v.iter().chain(inverse_metric.iter()) {
+        ensure_finite("V or g⁻¹", x)?;
+    }
     let gv = inverse_metric * v;
     let den = v.dot(&gv);
     let threshold = crate::field::DOMAIN_RTOL * v.norm_squared() * inverse_metric.amax();
@@ -272,7 +328,9 @@ pub fn weighted_pinv(
             threshold,
         });
     }
-    Ok(gv * (b / den))
+    let x = gv * (b / den);
+    ensure_finite_derived("V♯ b", x.as_slice())?;
+    Ok(x)
 }
 
 /// What a control law asks of the actuator at one instant: the desired force rate
@@ -287,7 +345,8 @@ pub struct Demand {
 }
 
 impl Demand {
-    /// The right-hand side `Ḟ − (L_{v_r}F) ṙ` of (5.8)/(5.13).
+    /// The right-hand side `Ḟ − (L_{v_r}F) ṙ` of (5.8)/(5.13). Plain arithmetic (the fields are
+    /// public): a non-finite result is rejected by [`weighted_pinv`].
     pub fn rhs(&self, point: &ControlPoint) -> f64 {
         self.force_rate - point.lvr_force() * self.output_velocity
     }
@@ -349,7 +408,9 @@ pub struct ControlRate {
 /// Nominal control (5.8): `q̇_n = V⁺ (Ḟ − (L_{v_r}F) ṙ)`, `V⁺ = Vᵀ(VVᵀ)⁻¹`.
 ///
 /// # Errors
-/// [`Error::OutsideDomain`] (cannot happen for a [`ControlPoint`], which is in `M`).
+/// [`Error::NonFinite`] for a non-finite demand `Ḟ − (L_{v_r}F) ṙ`; [`Error::OutsideDomain`]
+/// (cannot happen for a [`ControlPoint`], which is in `M`); [`Error::NonFiniteDerived`] if
+/// `q̇_n` overflows.
 ///
 /// # Examples
 /// ```
@@ -370,7 +431,8 @@ pub fn nominal_rate(point: &ControlPoint, demand: &Demand) -> Result<DVector<f64
 /// Returns `(q̇_e, α, split)`.
 ///
 /// # Errors
-/// [`Error::NoKernel`] for designs without `1 ≤ dim ker A < n`; [`Error::OutsideDomain`].
+/// [`Error::NoKernel`] for designs without `1 ≤ dim ker A < n`; as [`weighted_pinv`]
+/// ([`Error::NonFinite`] demand, [`Error::OutsideDomain`], [`Error::NonFiniteDerived`]).
 pub fn efficient_rate(
     point: &ControlPoint,
     demand: &Demand,
@@ -386,7 +448,8 @@ pub fn efficient_rate(
 /// onto `ker V` (so `V q̇_kV = 0` and the output force is not affected to first order).
 ///
 /// # Errors
-/// [`Error::StiffnessUncontrollable`] if `∂K/∂q` vanishes; [`Error::NoKernel`] via the split.
+/// [`Error::StiffnessUncontrollable`] if `∂K/∂q` vanishes; [`Error::NonFiniteDerived`] if a
+/// component under- or overflows (`|∂K/∂q|²` or `|V|²` beyond the range of f64).
 pub fn stiffness_part(
     point: &ControlPoint,
     law: &StiffnessLaw,
@@ -410,6 +473,19 @@ pub fn stiffness_part(
         0.0
     };
     let power = point.control_power(&qdot_kv);
+    // |∂K/∂q|² or |V|² that under- or overflow leave ∞/NaN here
+    for v in [qdot_k.as_slice(), qdot_kv.as_slice()] {
+        ensure_finite_derived("q̇_kV", v)?;
+    }
+    ensure_finite_derived(
+        "q̇_kV",
+        &[
+            demanded_rate,
+            delivered_rate,
+            outside_kernel_fraction,
+            power,
+        ],
+    )?;
     Ok(StiffnessPart {
         qdot_k: qdot_k.as_slice().to_vec(),
         qdot_kv: qdot_kv.as_slice().to_vec(),
@@ -424,7 +500,8 @@ impl Controller {
     /// The control input `q̇` at `point` for `demand`.
     ///
     /// # Errors
-    /// As [`nominal_rate`], [`efficient_rate`], [`stiffness_part`].
+    /// As [`nominal_rate`], [`efficient_rate`], [`stiffness_part`]; [`Error::NonFiniteDerived`]
+    /// if `q̇_e + q̇_kV` or the norm of its component in `D` overflows.
     ///
     /// # Examples
     /// ```
@@ -439,6 +516,13 @@ impl Controller {
     /// approx::assert_relative_eq!(p.force_rate(&qdot, 0.1), -1.0, max_relative = 1e-10);
     /// ```
     pub fn rate(&self, point: &ControlPoint, demand: &Demand) -> Result<ControlRate> {
+        let rate = self.rate_parts(point, demand)?;
+        // ‖a²a²ᵀ q̇‖ squares the entries: it overflows for |q̇| beyond ~1e154
+        ensure_finite_derived("‖a²a²ᵀ q̇‖", &[rate.complement_norm.unwrap_or(0.0)])?;
+        Ok(rate)
+    }
+
+    fn rate_parts(&self, point: &ControlPoint, demand: &Demand) -> Result<ControlRate> {
         match self {
             Self::Nominal => {
                 let q = nominal_rate(point, demand)?;
@@ -467,6 +551,7 @@ impl Controller {
                 let (q, alpha, split) = efficient_rate(point, demand, weight)?;
                 let part = stiffness_part(point, law, &split)?;
                 let total = &q + DVector::from_column_slice(&part.qdot_kv);
+                ensure_finite_derived("q̇", total.as_slice())?;
                 Ok(ControlRate {
                     qdot: total.as_slice().to_vec(),
                     force_part: q.as_slice().to_vec(),

@@ -97,6 +97,26 @@ pub enum Error {
         /// Upper bound.
         hi: f64,
     },
+    /// A derived quantity (a control rate, a motor state, an energy) was not finite: the
+    /// inputs are finite but their combination overflows.
+    #[error("derived quantity `{name}` is not finite ({value})")]
+    NonFiniteDerived {
+        /// Name of the derived quantity.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A requested number of samples or grid points exceeds the crate's bound (it would not fit
+    /// in memory or time).
+    #[error("`{name}` = {requested} exceeds the bound {max}")]
+    TooLarge {
+        /// What was too large.
+        name: &'static str,
+        /// The number requested (saturated at `usize::MAX`).
+        requested: usize,
+        /// The bound.
+        max: usize,
+    },
     /// An error of the VSA model (its domain, non-finite derived values).
     #[error(transparent)]
     Design(#[from] vsa_designs::Error),
@@ -130,6 +150,14 @@ pub fn ensure_positive(name: &'static str, value: f64) -> Result<f64> {
         Ok(value)
     } else {
         Err(Error::NonPositive { name, value })
+    }
+}
+
+/// `Err(NonFiniteDerived)` unless every entry of `values` is finite.
+pub(crate) fn ensure_finite_derived(name: &'static str, values: &[f64]) -> Result<()> {
+    match values.iter().find(|v| !v.is_finite()) {
+        Some(&value) => Err(Error::NonFiniteDerived { name, value }),
+        None => Ok(()),
     }
 }
 

@@ -10,7 +10,9 @@ use phs_core::{EnergyLedger, LedgerRow};
 use vsa_designs::{Configuration, VsaDesign};
 
 use crate::control::{Controller, Demand, ForceLaw};
-use crate::error::{Error, Result, ensure_finite, ensure_non_negative, ensure_positive};
+use crate::error::{
+    Error, Result, ensure_finite, ensure_finite_derived, ensure_non_negative, ensure_positive,
+};
 use crate::field::ControlPoint;
 
 /// A linear joint of mass `m` (kg) without friction: `m ẍ = u + d`, `u = F` the actuator force.
@@ -79,7 +81,8 @@ impl PdGains {
         self.kv
     }
 
-    /// `u_d` (N) from the desired and actual position (m) and velocity (m/s).
+    /// `u_d` (N) from the desired and actual position (m) and velocity (m/s). Plain arithmetic:
+    /// non-finite input or overflow propagates.
     pub fn force(&self, x_d: f64, v_d: f64, x: f64, v: f64) -> f64 {
         self.kp * (x_d - x) + self.kv * (v_d - v)
     }
@@ -105,11 +108,17 @@ impl SineReference {
     /// Amplitude (m, ≥ 0) and frequency (Hz, > 0).
     ///
     /// # Errors
-    /// [`Error::NonFinite`], [`Error::Negative`], [`Error::NonPositive`].
+    /// [`Error::NonFinite`], [`Error::Negative`], [`Error::NonPositive`];
+    /// [`Error::NonFiniteDerived`] if `2πf` or the velocity amplitude `A · 2πf` overflows.
     pub fn new(amplitude: f64, frequency: f64) -> Result<Self> {
+        let amplitude = ensure_non_negative("amplitude", amplitude)?;
+        let frequency = ensure_positive("frequency", frequency)?;
+        // the angular frequency 2πf and the velocity amplitude A·2πf must be representable
+        ensure_finite_derived("2π frequency", &[TAU * frequency])?;
+        ensure_finite_derived("amplitude · 2π frequency", &[amplitude * TAU * frequency])?;
         Ok(Self {
-            amplitude: ensure_non_negative("amplitude", amplitude)?,
-            frequency: ensure_positive("frequency", frequency)?,
+            amplitude,
+            frequency,
         })
     }
 
@@ -121,7 +130,8 @@ impl SineReference {
         }
     }
 
-    /// `(x_d, ẋ_d)` at time `t` (s).
+    /// `(x_d, ẋ_d)` at time `t` (s). Finite for every `t` with a finite phase `2πf t`; NaN when
+    /// `t` is not finite or the phase overflows (`sin ∞`).
     pub fn at(&self, t: f64) -> (f64, f64) {
         let w = TAU * self.frequency;
         (
@@ -275,6 +285,11 @@ impl Stroke {
     }
 }
 
+/// Largest number of recorded samples `t_end / sample_dt` of [`ClosedLoop::simulate`] (the
+/// default run records 2 000); beyond it the request is a typed [`Error::TooLarge`] instead of an
+/// allocation failure.
+pub const SIM_MAX_SAMPLES: usize = 1_000_000;
+
 /// Integration and recording options of [`ClosedLoop::simulate`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -363,7 +378,8 @@ impl ClosedLoopRun {
         self.samples.last().map_or(0.0, |s| s.control_abs_work)
     }
 
-    /// Largest `|x − x_d|` (m) over samples with `t ≥ t0`.
+    /// Largest `|x − x_d|` (m) over samples with `t ≥ t0` (0 if there is none, e.g. for a NaN
+    /// `t0`).
     pub fn max_tracking_error_after(&self, t0: f64) -> f64 {
         self.samples
             .iter()
@@ -372,7 +388,8 @@ impl ClosedLoopRun {
     }
 
     /// The first time `t ≥ t0` after which `|x − x_d| ≤ band` for every later sample
-    /// (None if the error is above `band` at the last sample).
+    /// (None if the error is above `band` at the last sample; a NaN `band` compares false, so
+    /// every sample counts as settled).
     pub fn settling_time_after(&self, t0: f64, band: f64) -> Option<f64> {
         let mut settle = None;
         for s in self.samples.iter().filter(|s| s.t >= t0) {
@@ -494,7 +511,15 @@ impl<D: VsaDesign> ClosedLoop<D> {
     /// # Errors
     /// [`Error::Design`] / [`Error::OutsideDomain`] / [`Error::StrokeExceeded`] if the start is
     /// outside the domain;
-    /// [`Error::LeftDomain`] if the trajectory leaves it; option errors; [`Error::Phs`].
+    /// [`Error::LeftDomain`] if the trajectory leaves it (also when a recorded quantity, e.g. the
+    /// kinetic energy, overflows: [`Error::NonFiniteDerived`] inside); option errors
+    /// ([`Error::NonFinite`], [`Error::NonPositive`], [`Error::TooLarge`] for more than
+    /// [`SIM_MAX_SAMPLES`] samples); [`Error::Phs`] (e.g. `TooManySteps` after 100 000
+    /// integrator steps: every run is bounded).
+    ///
+    /// # Panics
+    /// If `start` or `self.stroke` does not have the design's number `n` of internal degrees
+    /// of freedom (a programmer error).
     pub fn simulate(
         &self,
         start: &Configuration,
@@ -516,7 +541,15 @@ impl<D: VsaDesign> ClosedLoop<D> {
             }
         }
         cuts.push(opts.t_end);
-        let n_samples = (opts.t_end / opts.sample_dt).round() as usize;
+        let ratio = (opts.t_end / opts.sample_dt).round();
+        if ratio.is_nan() || ratio > SIM_MAX_SAMPLES as f64 {
+            return Err(Error::TooLarge {
+                name: "samples t_end / sample_dt",
+                requested: ratio as usize, // saturating
+                max: SIM_MAX_SAMPLES,
+            });
+        }
+        let n_samples = ratio as usize;
         let grid: Vec<f64> = (0..=n_samples).map(|k| k as f64 * opts.sample_dt).collect();
         let mut samples = vec![self.sample(0.0, &x, n)?];
         let mut steps = 0;
@@ -601,6 +634,11 @@ impl<D: VsaDesign> ClosedLoop<D> {
         let e = self.evaluate(t, x)?;
         let v = x[n + 1];
         let st = e.rate.stiffness.as_ref();
+        let kinetic_energy = 0.5 * self.joint.mass * v * v;
+        ensure_finite_derived(
+            "sample",
+            &[kinetic_energy, e.power, x[n + 2], x[n + 3], x[n + 4]],
+        )?;
         Ok(Sample {
             t,
             q: x[..n].to_vec(),
@@ -612,7 +650,7 @@ impl<D: VsaDesign> ClosedLoop<D> {
             force_desired: e.force_desired,
             stiffness: e.point.stiffness(),
             spring_energy: e.point.spring_energy(),
-            kinetic_energy: 0.5 * self.joint.mass * v * v,
+            kinetic_energy,
             control_power: e.power,
             control_work: x[n + 2],
             control_abs_work: x[n + 3],

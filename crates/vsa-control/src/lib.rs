@@ -15,12 +15,12 @@ pub use control::{
 pub use error::{Error, Result, ensure_finite, ensure_non_negative, ensure_positive};
 pub use field::{ControlPoint, DOMAIN_RTOL};
 pub use joint::{
-    ClosedLoop, ClosedLoopRun, Disturbance, LinearJoint, PdGains, Sample, SimOptions,
-    SineReference, Stroke,
+    ClosedLoop, ClosedLoopRun, Disturbance, LinearJoint, PdGains, SIM_MAX_SAMPLES, Sample,
+    SimOptions, SineReference, Stroke,
 };
 pub use preset::{ControllerKind, DisturbanceExperiment};
 pub use tuning::{
     DcMotor, LinkReference, MotionEnergy, MotorState, Regeneration, StiffnessDefinition,
-    StiffnessMechanism, StiffnessSchedule, TRACK_MAX_NEWTON, TRACK_RTOL, TrackPoint, TwoMassJoint,
-    TwoMassParams, actuator_abs_work, motion_energy, track_link,
+    StiffnessMechanism, StiffnessSchedule, TRACK_MAX_NEWTON, TRACK_RTOL, TRAJECTORY_MAX_POINTS,
+    TrackPoint, TwoMassJoint, TwoMassParams, actuator_abs_work, motion_energy, track_link,
 };

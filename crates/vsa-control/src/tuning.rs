@@ -5,7 +5,9 @@ use std::f64::consts::{PI, TAU};
 
 use vsa_designs::{Awas, AwasParams, Configuration, DualScalar, VsaDesign};
 
-use crate::error::{Error, Result, ensure_finite, ensure_non_negative, ensure_positive};
+use crate::error::{
+    Error, Result, ensure_finite, ensure_finite_derived, ensure_non_negative, ensure_positive,
+};
 
 /// Parameters of the two-mass model (5.15) (SI units, rotational).
 ///
@@ -42,7 +44,8 @@ impl TwoMassParams {
     ///
     /// # Errors
     /// [`Error::NonPositive`] for a non-positive inertia, [`Error::Negative`] for a negative
-    /// mass, distance or damping, [`Error::NonFinite`].
+    /// mass, distance or damping, [`Error::NonFinite`]; [`Error::NonFiniteDerived`] if
+    /// `J_L = I_L + M L²` overflows.
     pub fn new(
         motor_inertia: f64,
         link_inertia: f64,
@@ -50,13 +53,29 @@ impl TwoMassParams {
         load_distance: f64,
         motor_damping: f64,
     ) -> Result<Self> {
-        Ok(Self {
+        let p = Self {
             motor_inertia: ensure_positive("motor_inertia", motor_inertia)?,
             link_inertia: ensure_positive("link_inertia", link_inertia)?,
             load_mass: ensure_non_negative("load_mass", load_mass)?,
             load_distance: ensure_non_negative("load_distance", load_distance)?,
             motor_damping: ensure_non_negative("motor_damping", motor_damping)?,
-        })
+        };
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Checks the (public) fields as [`Self::new`] does, and that `J_L = I_L + M L²` is finite.
+    /// Every method that computes with the parameters calls it first.
+    ///
+    /// # Errors
+    /// As [`Self::new`]; [`Error::NonFiniteDerived`] if `J_L` overflows.
+    pub fn validate(&self) -> Result<()> {
+        ensure_positive("motor_inertia", self.motor_inertia)?;
+        ensure_positive("link_inertia", self.link_inertia)?;
+        ensure_non_negative("load_mass", self.load_mass)?;
+        ensure_non_negative("load_distance", self.load_distance)?;
+        ensure_non_negative("motor_damping", self.motor_damping)?;
+        ensure_finite_derived("J_L = I_L + M L²", &[self.link_side_inertia()])
     }
 
     /// Table 5.1: I_M = 0.35, I_L = 0.1 kg·m², M = 1 kg, L = 0.34 m. B_M is not given; the
@@ -80,7 +99,8 @@ impl TwoMassParams {
         Ok(self)
     }
 
-    /// `J_L = I_L + M L²` (kg·m²).
+    /// `J_L = I_L + M L²` (kg·m²). Plain arithmetic on the public fields ([`Self::validate`]
+    /// checks that it is finite).
     pub fn link_side_inertia(&self) -> f64 {
         self.link_inertia + self.load_mass * self.load_distance * self.load_distance
     }
@@ -88,30 +108,42 @@ impl TwoMassParams {
     /// Link natural frequency with the motor held, `f = √(K/J_L)/(2π)` (Hz).
     ///
     /// # Errors
-    /// [`Error::NonPositive`] for `K ≤ 0`.
+    /// [`Error::NonPositive`] / [`Error::NonFinite`] for a bad `K`; [`Self::validate`] errors;
+    /// [`Error::NonFiniteDerived`] if the result overflows.
     pub fn link_natural_frequency(&self, stiffness: f64) -> Result<f64> {
+        self.validate()?;
         ensure_positive("stiffness", stiffness)?;
-        Ok((stiffness / self.link_side_inertia()).sqrt() / TAU)
+        let f = (stiffness / self.link_side_inertia()).sqrt() / TAU;
+        ensure_finite_derived("link natural frequency", &[f])?;
+        Ok(f)
     }
 
     /// Natural frequency of the free two-mass system (T_M = 0, B_M = 0),
     /// `f = √(K (1/I_M + 1/J_L))/(2π)` (Hz).
     ///
     /// # Errors
-    /// [`Error::NonPositive`] for `K ≤ 0`.
+    /// [`Error::NonPositive`] / [`Error::NonFinite`] for a bad `K`; [`Self::validate`] errors;
+    /// [`Error::NonFiniteDerived`] if the result overflows.
     pub fn coupled_natural_frequency(&self, stiffness: f64) -> Result<f64> {
+        self.validate()?;
         ensure_positive("stiffness", stiffness)?;
         let inv = 1.0 / self.motor_inertia + 1.0 / self.link_side_inertia();
-        Ok((stiffness * inv).sqrt() / TAU)
+        let f = (stiffness * inv).sqrt() / TAU;
+        ensure_finite_derived("coupled natural frequency", &[f])?;
+        Ok(f)
     }
 
     /// Stiffness whose link natural frequency is `f`: `K = 4π² f² J_L` (N·m/rad).
     ///
     /// # Errors
-    /// [`Error::NonPositive`] for `f ≤ 0`.
+    /// [`Error::NonPositive`] / [`Error::NonFinite`] for a bad `f`; [`Self::validate`] errors;
+    /// [`Error::NonFiniteDerived`] if `K` overflows.
     pub fn stiffness_for_link_frequency(&self, f: f64) -> Result<f64> {
+        self.validate()?;
         ensure_positive("frequency", f)?;
-        Ok(4.0 * PI * PI * f * f * self.link_side_inertia())
+        let k = 4.0 * PI * PI * f * f * self.link_side_inertia();
+        ensure_finite_derived("stiffness 4π² f² J_L", &[k])?;
+        Ok(k)
     }
 }
 
@@ -172,6 +204,26 @@ impl LinkReference {
         })
     }
 
+    /// Checks the fields of either variant (they are public) as [`Self::sine`] /
+    /// [`Self::chirp`] do.
+    ///
+    /// # Errors
+    /// [`Error::NonPositive`] / [`Error::NonFinite`].
+    pub fn validate(&self) -> Result<()> {
+        match *self {
+            Self::Sine {
+                amplitude,
+                frequency,
+            } => Self::sine(amplitude, frequency).map(|_| ()),
+            Self::Chirp {
+                amplitude,
+                f_start,
+                f_end,
+                duration,
+            } => Self::chirp(amplitude, f_start, f_end, duration).map(|_| ()),
+        }
+    }
+
     /// Section 5.2.3, first experiment: A = 0.2 rad at 2.5 Hz.
     pub fn report_fixed() -> Self {
         Self::Sine {
@@ -191,6 +243,10 @@ impl LinkReference {
     }
 
     /// Instantaneous frequency f(t) (Hz).
+    ///
+    /// This and the other generic methods below are plain closed forms (no error path):
+    /// finite for a [validated](Self::validate) reference at finite `t` unless a product
+    /// overflows (±∞/NaN then propagate; [`TwoMassJoint::inverse_dynamics`] checks its results).
     pub fn frequency<D: DualScalar>(&self, t: D) -> D {
         match *self {
             Self::Sine { frequency, .. } => D::from(frequency),
@@ -322,7 +378,21 @@ pub struct TwoMassJoint {
 }
 
 impl TwoMassJoint {
-    /// K(t), generic.
+    /// Checks the parameters, the reference and a fixed stiffness (finite, `> 0`).
+    ///
+    /// # Errors
+    /// [`TwoMassParams::validate`], [`LinkReference::validate`] errors;
+    /// [`Error::NonPositive`] / [`Error::NonFinite`] for a bad [`StiffnessSchedule::Fixed`].
+    pub fn validate(&self) -> Result<()> {
+        self.params.validate()?;
+        self.reference.validate()?;
+        if let StiffnessSchedule::Fixed(k) = self.schedule {
+            ensure_positive("stiffness", k)?;
+        }
+        Ok(())
+    }
+
+    /// K(t), generic (plain closed form, see [`LinkReference::frequency`]).
     pub fn stiffness<D: DualScalar>(&self, t: D) -> D {
         match self.schedule {
             StiffnessSchedule::Fixed(k) => D::from(k),
@@ -333,7 +403,8 @@ impl TwoMassJoint {
         }
     }
 
-    /// Motor angle from the link equation, `θ = q + J_L q̈ / K` (the corrected (5.16)), generic.
+    /// Motor angle from the link equation, `θ = q + J_L q̈ / K` (the corrected (5.16)), generic
+    /// (plain closed form, see [`LinkReference::frequency`]).
     pub fn motor_angle<D: DualScalar>(&self, t: D) -> D {
         let jl = self.params.link_side_inertia();
         self.reference.position(t) + self.reference.acceleration(t) * jl / self.stiffness(t)
@@ -343,8 +414,11 @@ impl TwoMassJoint {
     /// form), and `T_M = I_M θ̈ + B_M θ̇ + K (θ − q)`.
     ///
     /// # Errors
-    /// [`Error::NonPositive`] if the stiffness is not positive; [`Error::NonFinite`].
+    /// [`Self::validate`] errors; [`Error::NonPositive`] if the stiffness is not positive;
+    /// [`Error::NonFinite`] for a non-finite `t`; [`Error::NonFiniteDerived`] if a component
+    /// of the motor state overflows.
     pub fn inverse_dynamics(&self, t: f64) -> Result<MotorState> {
+        self.validate()?;
         ensure_finite("t", t)?;
         let (k, k_dot) = num_dual::first_derivative(|x| self.stiffness(x), t);
         ensure_positive("stiffness", k)?;
@@ -353,7 +427,10 @@ impl TwoMassJoint {
         let (q, q_dot) = num_dual::first_derivative(|x| self.reference.position(x), t);
         let p = &self.params;
         let torque = p.motor_inertia * theta_ddot + p.motor_damping * theta_dot + k * (theta - q);
-        ensure_finite("T_M", torque)?;
+        ensure_finite_derived(
+            "motor state",
+            &[q, q_dot, theta, theta_dot, theta_ddot, k, k_dot, torque],
+        )?;
         Ok(MotorState {
             t,
             q,
@@ -370,8 +447,9 @@ impl TwoMassJoint {
     /// The motor motion on `[t0, t1]` sampled every `dt` (s), both ends included.
     ///
     /// # Errors
-    /// [`Error::EmptyRange`] unless `t0 < t1`; [`Error::NonPositive`] for `dt`; as
-    /// [`Self::inverse_dynamics`].
+    /// [`Error::EmptyRange`] unless `t0 < t1`; [`Error::NonPositive`] for `dt`;
+    /// [`Error::TooLarge`] for more than [`TRAJECTORY_MAX_POINTS`] points (also when
+    /// `t1 − t0` overflows); as [`Self::inverse_dynamics`].
     pub fn trajectory(&self, t0: f64, t1: f64, dt: f64) -> Result<Vec<MotorState>> {
         ensure_finite("t0", t0)?;
         ensure_finite("t1", t1)?;
@@ -383,12 +461,26 @@ impl TwoMassJoint {
                 hi: t1,
             });
         }
-        let n = ((t1 - t0) / dt).ceil() as usize;
+        let steps = ((t1 - t0) / dt).ceil();
+        if steps.is_nan() || steps > TRAJECTORY_MAX_POINTS as f64 {
+            return Err(Error::TooLarge {
+                name: "trajectory points (t1 − t0) / dt",
+                requested: steps as usize, // saturating
+                max: TRAJECTORY_MAX_POINTS,
+            });
+        }
+        // at least one step (the ratio underflows to 0 for a subnormal t1 − t0)
+        let n = (steps as usize).max(1);
         (0..=n)
             .map(|i| self.inverse_dynamics(t0 + (t1 - t0) * i as f64 / n as f64))
             .collect()
     }
 }
+
+/// Largest number of points of [`TwoMassJoint::trajectory`], [`motion_energy`] and
+/// [`track_link`] (the report's runs use 10⁵); beyond it the request is a typed
+/// [`Error::TooLarge`] instead of an allocation failure or an effectively endless loop.
+pub const TRAJECTORY_MAX_POINTS: usize = 10_000_000;
 
 /// Whether a DC drive recovers the energy of negative electrical power.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -443,21 +535,34 @@ impl DcMotor {
         gear_efficiency: f64,
         regeneration: Regeneration,
     ) -> Result<Self> {
-        ensure_positive("gear_efficiency", gear_efficiency)?;
-        if gear_efficiency > 1.0 {
+        let m = Self {
+            resistance,
+            torque_constant,
+            gear_ratio,
+            gear_efficiency,
+            regeneration,
+        };
+        m.validate()?;
+        Ok(m)
+    }
+
+    /// Checks the (public) fields as [`Self::new`] does; [`motion_energy`] calls it.
+    ///
+    /// # Errors
+    /// As [`Self::new`].
+    pub fn validate(&self) -> Result<()> {
+        ensure_positive("gear_efficiency", self.gear_efficiency)?;
+        if self.gear_efficiency > 1.0 {
             return Err(Error::EmptyRange {
                 name: "gear_efficiency",
-                lo: gear_efficiency,
+                lo: self.gear_efficiency,
                 hi: 1.0,
             });
         }
-        Ok(Self {
-            resistance: ensure_positive("resistance", resistance)?,
-            torque_constant: ensure_positive("torque_constant", torque_constant)?,
-            gear_ratio: ensure_positive("gear_ratio", gear_ratio)?,
-            gear_efficiency,
-            regeneration,
-        })
+        ensure_positive("resistance", self.resistance)?;
+        ensure_positive("torque_constant", self.torque_constant)?;
+        ensure_positive("gear_ratio", self.gear_ratio)?;
+        Ok(())
     }
 
     /// Assumed main drive of the AwAS set-up (docs/models/vsa-control.md): a 150 W class
@@ -475,6 +580,9 @@ impl DcMotor {
     }
 
     /// Electrical power P_el (W) for joint-side torque `torque` (N·m) and speed `speed` (rad/s).
+    ///
+    /// Plain arithmetic (no error path): finite for a [validated](Self::validate) motor and
+    /// finite arguments unless the copper loss `R i²` overflows; non-finite input propagates.
     pub fn electrical_power(&self, torque: f64, speed: f64) -> f64 {
         let motor_torque = if torque * speed >= 0.0 {
             torque / (self.gear_ratio * self.gear_efficiency)
@@ -485,7 +593,8 @@ impl DcMotor {
         self.resistance * i * i + self.torque_constant * i * self.gear_ratio * speed
     }
 
-    /// Power drawn from the supply under the regeneration rule (W).
+    /// Power drawn from the supply under the regeneration rule (W); as
+    /// [`Self::electrical_power`].
     pub fn supply_power(&self, torque: f64, speed: f64) -> f64 {
         let p = self.electrical_power(torque, speed);
         match self.regeneration {
@@ -522,19 +631,32 @@ impl StiffnessMechanism {
     /// [`Error::NonPositive`] / [`Error::Negative`] / [`Error::NonFinite`]; [`Error::EmptyRange`]
     /// for η_s > 1.
     pub fn new(spring_constant: f64, friction: f64, efficiency: f64) -> Result<Self> {
-        ensure_positive("efficiency", efficiency)?;
-        if efficiency > 1.0 {
+        let m = Self {
+            spring_constant,
+            friction,
+            efficiency,
+        };
+        m.validate()?;
+        Ok(m)
+    }
+
+    /// Checks the (public) fields as [`Self::new`] does; [`Self::power`] and
+    /// [`Self::lever_position`] call it.
+    ///
+    /// # Errors
+    /// As [`Self::new`].
+    pub fn validate(&self) -> Result<()> {
+        ensure_positive("efficiency", self.efficiency)?;
+        if self.efficiency > 1.0 {
             return Err(Error::EmptyRange {
                 name: "efficiency",
-                lo: efficiency,
+                lo: self.efficiency,
                 hi: 1.0,
             });
         }
-        Ok(Self {
-            spring_constant: ensure_positive("spring_constant", spring_constant)?,
-            friction: ensure_non_negative("friction", friction)?,
-            efficiency,
-        })
+        ensure_positive("spring_constant", self.spring_constant)?;
+        ensure_non_negative("friction", self.friction)?;
+        Ok(())
     }
 
     /// Assumed AwAS values (docs/models/vsa-control.md): k_s = 77 kN/m per spring (so that
@@ -550,19 +672,26 @@ impl StiffnessMechanism {
     /// Lever position `r_s = √(K/(2 k_s))` (m) for stiffness `K`.
     ///
     /// # Errors
-    /// [`Error::NonPositive`] for `K ≤ 0`.
+    /// [`Error::NonPositive`] / [`Error::NonFinite`] for a bad `K`; [`Self::validate`] errors;
+    /// [`Error::NonFiniteDerived`] if `K/(2 k_s)` overflows.
     pub fn lever_position(&self, stiffness: f64) -> Result<f64> {
+        self.validate()?;
         ensure_positive("stiffness", stiffness)?;
-        Ok((stiffness / (2.0 * self.spring_constant)).sqrt())
+        let rs = (stiffness / (2.0 * self.spring_constant)).sqrt();
+        ensure_finite_derived("lever position", &[rs])?;
+        Ok(rs)
     }
 
     /// `(P_s, P_f)` (W) at one instant of a motion: spring power and friction loss of the
     /// stiffness drive. `P_s` comes from vsa-designs' [`Awas`] model (τ₁ = −∂H̄/∂r_s).
     ///
     /// # Errors
-    /// As [`Self::lever_position`]; design errors.
+    /// As [`Self::lever_position`]; design errors; [`Error::NonFinite`] for a non-finite
+    /// `m.stiffness_rate` (the fields of [`MotorState`] are public); [`Error::NonFiniteDerived`]
+    /// if a power overflows.
     pub fn power(&self, m: &MotorState) -> Result<(f64, f64)> {
         let rs = self.lever_position(m.stiffness)?;
+        ensure_finite("stiffness_rate", m.stiffness_rate)?;
         let rs_dot = m.stiffness_rate / (2.0 * (2.0 * self.spring_constant * m.stiffness).sqrt());
         let design = Awas::new(AwasParams {
             spring_constant: self.spring_constant,
@@ -575,6 +704,7 @@ impl StiffnessMechanism {
         let alpha = m.theta - m.q;
         let p_f =
             self.friction * 2.0 * self.spring_constant * rs * alpha.sin().abs() * rs_dot.abs();
+        ensure_finite_derived("stiffness drive power", &[p_s, p_f])?;
         Ok((p_s, p_f))
     }
 }
@@ -616,7 +746,8 @@ impl MotionEnergy {
 /// Energies of `joint` on `[t0, t1]` by the composite trapezoidal rule on a grid of step `dt`.
 ///
 /// # Errors
-/// As [`TwoMassJoint::trajectory`] and [`StiffnessMechanism::power`].
+/// [`DcMotor::validate`] errors; as [`TwoMassJoint::trajectory`] and
+/// [`StiffnessMechanism::power`]; [`Error::NonFiniteDerived`] if an energy overflows.
 ///
 /// # Examples
 /// At the link natural frequency the motor stands still: no mechanical work.
@@ -639,6 +770,8 @@ pub fn motion_energy(
     t1: f64,
     dt: f64,
 ) -> Result<MotionEnergy> {
+    motor.validate()?;
+    mechanism.validate()?;
     let traj = joint.trajectory(t0, t1, dt)?;
     let mut acc = [0.0; 6];
     let mut prev: Option<[f64; 6]> = None;
@@ -667,6 +800,7 @@ pub fn motion_energy(
         }
         prev = Some(now);
     }
+    ensure_finite_derived("motion energy", &acc)?;
     Ok(MotionEnergy {
         duration: t1 - t0,
         motor_abs_work: acc[0],
@@ -707,9 +841,11 @@ fn equilibrium_stiffness<D: VsaDesign>(
     t: f64,
 ) -> Result<(f64, nalgebra::Vector2<f64>, f64)> {
     let mut r0 = r_guess;
+    let mut residual = f64::INFINITY;
     for _ in 0..TRACK_MAX_NEWTON {
         let e = design.evaluate(&Configuration::new(q, r0)?)?;
         let step = e.force / e.stiffness; // F(r0 + δ) ≈ F − K δ
+        residual = e.force;
         r0 += step;
         if step.abs() <= TRACK_RTOL * (1.0 + r0.abs()) {
             let e = design.evaluate(&Configuration::new(q, r0)?)?;
@@ -721,13 +857,14 @@ fn equilibrium_stiffness<D: VsaDesign>(
                 e.stiffness_gradient_q[0] + dk_dr * e.force_gradient_q[0] / e.stiffness,
                 e.stiffness_gradient_q[1] + dk_dr * e.force_gradient_q[1] / e.stiffness,
             );
+            ensure_finite_derived("K(q, r₀) and its gradient", &[dk_dr, g[0], g[1]])?;
             return Ok((e.stiffness, g, r0));
         }
     }
     Err(Error::NotConverged {
         what: "equilibrium position",
         t,
-        residual: f64::NAN,
+        residual,
     })
 }
 
@@ -764,8 +901,13 @@ pub struct TrackPoint {
 /// massless). Returns the points on the grid `t_k = k·dt`, `0 ≤ t_k ≤ t_end`.
 ///
 /// # Errors
-/// [`Error::NotConverged`] if Newton fails (e.g. the demanded (F, K) is outside the design's
-/// range); design domain errors; [`Error::NonPositive`] for bad `dt`, `t_end`.
+/// [`TwoMassJoint::validate`] errors; [`Error::NonFinite`] for a non-finite `q0`;
+/// [`Error::NotConverged`] if Newton fails (at most [`TRACK_MAX_NEWTON`] iterations per grid
+/// point; e.g. the demanded (F, K) is outside the design's range); design domain errors;
+/// [`Error::NonPositive`] for bad `dt`, `t_end`; [`Error::EmptyRange`] if the grid has a single
+/// point (`t_end < dt/2`: no velocity can be differenced); [`Error::TooLarge`] beyond
+/// [`TRAJECTORY_MAX_POINTS`] points; [`Error::NonFiniteDerived`] if a velocity or power
+/// overflows.
 ///
 /// # Panics
 /// If the design does not have exactly two internal degrees of freedom, or `q0` has the wrong
@@ -781,10 +923,30 @@ pub fn track_link<D: VsaDesign>(
 ) -> Result<Vec<TrackPoint>> {
     assert_eq!(design.dims().dof, 2, "track_link needs n = 2");
     assert_eq!(q0.len(), 2, "q0 has the wrong length");
+    joint.validate()?;
+    for &v in q0 {
+        ensure_finite("q0", v)?;
+    }
     ensure_positive("t_end", t_end)?;
     ensure_positive("dt", dt)?;
     let jl = joint.params.link_side_inertia();
-    let n = (t_end / dt).round() as usize;
+    let ratio = (t_end / dt).round();
+    if ratio > TRAJECTORY_MAX_POINTS as f64 {
+        return Err(Error::TooLarge {
+            name: "track_link points t_end / dt",
+            requested: ratio as usize, // saturating
+            max: TRAJECTORY_MAX_POINTS,
+        });
+    }
+    if ratio < 1.0 {
+        // one grid point: q̇ = Δq/Δt would be 0/0
+        return Err(Error::EmptyRange {
+            name: "track_link time grid [0, t_end] (t_end < dt/2)",
+            lo: 0.0,
+            hi: t_end,
+        });
+    }
+    let n = ratio as usize;
     let mut q = nalgebra::Vector2::new(q0[0], q0[1]);
     // (t, q, F, K, τ) per grid point
     let mut raw: Vec<RawTrack> = Vec::with_capacity(n + 1);
@@ -839,25 +1001,29 @@ pub fn track_link<D: VsaDesign>(
         raw.push((t, q, e.force, e.stiffness, e.tau.as_slice().to_vec()));
     }
     let m = raw.len();
-    Ok((0..m)
+    (0..m)
         .map(|i| {
             let (lo, hi) = (i.saturating_sub(1), (i + 1).min(m - 1));
             let qd = (raw[hi].1 - raw[lo].1) / (raw[hi].0 - raw[lo].0);
             let (t, q, force, stiffness, tau) = &raw[i];
-            TrackPoint {
+            let point = TrackPoint {
                 t: *t,
                 q: q.as_slice().to_vec(),
                 q_dot: qd.as_slice().to_vec(),
                 force: *force,
                 stiffness: *stiffness,
                 power: (0..2).map(|j| -tau[j] * qd[j]).collect(),
-            }
+            };
+            ensure_finite_derived("track_link q̇ and power", &point.q_dot)?;
+            ensure_finite_derived("track_link q̇ and power", &point.power)?;
+            Ok(point)
         })
-        .collect())
+        .collect()
 }
 
 /// `∫ Σ_i |P_i| dt` over a [`track_link`] result (J): the work of every internal actuator,
-/// negative work lost (trapezoidal rule).
+/// negative work lost (trapezoidal rule). Plain arithmetic over the (public) fields: 0 for
+/// fewer than two points; finite for a [`track_link`] result unless the sum overflows.
 pub fn actuator_abs_work(points: &[TrackPoint]) -> f64 {
     points
         .windows(2)
