@@ -46,30 +46,100 @@ pub fn experiments() -> Vec<Experiment> {
 }
 
 /// Nominal tripod amplitude of the fore-aft hip angle (rad).
-const AMPLITUDE: f64 = 0.35;
+pub(super) const AMPLITUDE: f64 = 0.35;
 /// Nominal leg stiffness (N/m) and CPG frequency (Hz) of the single tripod runs.
-const NOMINAL_K: f64 = 3000.0;
-const NOMINAL_F: f64 = 5.0;
+pub(super) const NOMINAL_K: f64 = 3000.0;
+pub(super) const NOMINAL_F: f64 = 5.0;
 
-fn hexapod(concept: LegConcept, k_leg: f64, freq: f64) -> hexapod_cpg::Result<Hexapod> {
-    let mut p = HexapodParams::new(concept);
-    p.leg_stiffness = k_leg;
-    Hexapod::new(
-        p,
-        OscillatorModel::Phase,
-        CpgParams::default(),
-        CpgCommand::new(freq, AMPLITUDE, Gait::Tripod)?,
-        HipMap::hexapod_default(),
-    )
+/// The gait and leg parameters an experiment varies; everything else is the crate default
+/// (`HexapodParams::new`, `CpgParams::default`, `HipMap::hexapod_default`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub(super) struct Design {
+    /// CPG amplitude R of the fore-aft hip angle (rad).
+    pub amplitude: f64,
+    /// Lift ratio λ of the hip map (lift amplitude λR).
+    pub lift_ratio: f64,
+    /// Servo gain factor g: k_p = 20 g N·m/rad, k_d = 0.15 g N·m·s/rad.
+    pub gain: f64,
+    /// CPG frequency ν (Hz).
+    pub frequency: f64,
+    /// Leg stiffness k_leg (N/m).
+    pub stiffness: f64,
 }
 
-fn run_options(ctx: &Ctx) -> RunOptions {
+impl Design {
+    /// The nominal tripod: R = 0.35 rad, λ = 0.5, g = 1, ν = 5 Hz, k_leg = 3000 N/m.
+    pub(super) const NOMINAL: Design = Design {
+        amplitude: AMPLITUDE,
+        lift_ratio: 0.5,
+        gain: 1.0,
+        frequency: NOMINAL_F,
+        stiffness: NOMINAL_K,
+    };
+
+    /// The nominal design at stiffness `k` (N/m) and frequency `f` (Hz).
+    pub(super) fn at(k: f64, f: f64) -> Self {
+        Self {
+            stiffness: k,
+            frequency: f,
+            ..Self::NOMINAL
+        }
+    }
+
+    /// The hexapod of `concept` with this design (open-loop tripod, phase oscillators).
+    pub(super) fn hexapod(&self, concept: LegConcept) -> hexapod_cpg::Result<Hexapod> {
+        let mut p = HexapodParams::new(concept);
+        p.leg_stiffness = self.stiffness;
+        p.servo.kp *= self.gain;
+        p.servo.kd *= self.gain;
+        let map = HipMap {
+            lift_ratio: self.lift_ratio,
+            ..HipMap::hexapod_default()
+        };
+        Hexapod::new(
+            p,
+            OscillatorModel::Phase,
+            CpgParams::default(),
+            CpgCommand::new(self.frequency, self.amplitude, Gait::Tripod)?,
+            map,
+        )
+    }
+}
+
+fn hexapod(concept: LegConcept, k_leg: f64, freq: f64) -> hexapod_cpg::Result<Hexapod> {
+    Design::at(k_leg, freq).hexapod(concept)
+}
+
+/// The run options of the tripod runs and of the grid: 3 s with 1.5 s settling (quick mode:
+/// 0.5 s with 0.25 s).
+pub(super) fn run_options(ctx: &Ctx) -> RunOptions {
     RunOptions {
         duration: ctx.pick(0.5, 3.0),
         settle: ctx.pick(0.25, 1.5),
         sample_dt: 0.005,
         ..RunOptions::default()
     }
+}
+
+/// `f` over `items` in parallel (rayon) with a progress bar; results in index order, so the
+/// outcome does not depend on the thread count.
+pub(super) fn par_runs<T: Sync, R: Send>(
+    ctx: &Ctx,
+    label: &str,
+    items: &[T],
+    f: impl Fn(&T) -> Result<R> + Sync,
+) -> Result<Vec<R>> {
+    let progress = ctx.progress(label, items.len() as u64);
+    let out = items
+        .par_iter()
+        .map(|x| {
+            let r = f(x);
+            progress.inc();
+            r
+        })
+        .collect::<Result<Vec<_>>>();
+    progress.finish();
+    out
 }
 
 fn cpg_locking(ctx: &Ctx) -> Result<ChapterPart> {
@@ -278,7 +348,9 @@ fn tripod(ctx: &Ctx) -> Result<ChapterPart> {
              k_leg = {NOMINAL_K} N/m, ν = {NOMINAL_F} Hz; concepts 1, 2, 3: {:?} (None = fell at \
              {:?} s). The report blames 'poor design decisions' it does not describe; our concept \
              3 geometry is our own (docs/models/hexapod.md), so agreement or not says little \
-             about the original design.",
+             about the original design. This is the body's shakiness at one cell; the internal \
+             (leg-joint) oscillation over stiffness × frequency is measured by \
+             ch2.hexapod_concept_3_internal.",
             s,
             cells.iter().map(|c| c.fell_at).collect::<Vec<_>>()
         ),
@@ -344,16 +416,9 @@ fn grid(ctx: &Ctx) -> Result<ChapterPart> {
             }
         }
     }
-    let progress = ctx.progress("hexapod grid", specs.len() as u64);
-    let cells: Vec<Cell> = specs
-        .par_iter()
-        .map(|&(c, k, f)| {
-            let r = simulate(id, c, k, f, &opts);
-            progress.inc();
-            r
-        })
-        .collect::<Result<Vec<_>>>()?;
-    progress.finish();
+    let cells: Vec<Cell> = par_runs(ctx, "hexapod grid", &specs, |&(c, k, f)| {
+        simulate(id, c, k, f, &opts)
+    })?;
     let at = |c: LegConcept, ik: usize, jf: usize| {
         let ci = concepts.iter().position(|&x| x == c).unwrap_or(0);
         &cells[(ci * ks.len() + ik) * fs.len() + jf]
@@ -639,17 +704,26 @@ fn claims<'a>(
         "",
         format!("ours = mean W⁺ per stance of concept 2 / concept 1 over the {} cells where both ran ({e1:.3} J vs {e2:.3} J).", pairs.len()),
     ));
-    // more efficient at higher stiffness
+    // more efficient at higher stiffness: at each frequency the stiffest and the softest
+    // standing runs (the grid's extremes often fall)
     for (c, n) in [(c1, 1), (c2, 2)] {
         let (mut better, mut total) = (0, 0);
+        let mut pairs = Vec::new();
         for jf in 0..fs.len() {
-            let lo = at(c, 0, jf).metrics;
-            let hi = at(c, ks.len() - 1, jf).metrics;
-            if let (Some(lo), Some(hi)) = (lo, hi) {
+            let standing: Vec<(f64, Metrics)> = (0..ks.len())
+                .filter_map(|ik| at(c, ik, jf).metrics.map(|m| (ks[ik], m)))
+                .collect();
+            if let (Some(lo), Some(hi)) = (standing.first(), standing.last())
+                && hi.0 > lo.0
+            {
                 total += 1;
-                if hi.specific_resistance < lo.specific_resistance {
+                if hi.1.specific_resistance < lo.1.specific_resistance {
                     better += 1;
                 }
+                pairs.push(format!(
+                    "ν = {} Hz: ε({}) = {:.2} vs ε({}) = {:.2}",
+                    fs[jf], hi.0, hi.1.specific_resistance, lo.0, lo.1.specific_resistance
+                ));
             }
         }
         part.claims.push(Claim::qualitative(
@@ -659,24 +733,65 @@ fn claims<'a>(
             total > 0 && 2 * better > total,
             Some(better as f64 / total.max(1) as f64),
             "",
-            format!("ours = fraction of frequencies at which ε(k_max) < ε(k_min) ({better} of {total} with both runs standing)."),
+            format!(
+                "ours = fraction of frequencies at which ε at the stiffest standing run is below ε \
+                 at the softest standing run ({better} of {total} frequencies with two standing \
+                 stiffnesses; holds if more than half): {}.",
+                if pairs.is_empty() { "none".to_string() } else { pairs.join("; ") }
+            ),
         ));
     }
-    // concept 2 dissipates strongly at high velocity and high stiffness
-    let d2 = |ik: usize, jf: usize| at(c2, ik, jf).metrics.map(|m| m.dissipated_per_stance);
-    let corner = d2(ks.len() - 1, fs.len() - 1);
-    let max_d = all(c2)
-        .iter()
-        .filter_map(|x| x.metrics.map(|m| m.dissipated_per_stance))
-        .fold(f64::NAN, f64::max);
+    // concept 2 dissipates strongly at high velocity and high stiffness: per concept the cell
+    // chosen by a rule (docs/models/hexapod.md): the fastest standing run at the highest grid
+    // stiffness that has a standing run
+    let rule_cell = |c: LegConcept| -> Option<&'a Cell> {
+        (0..ks.len()).rev().find_map(|ik| {
+            (0..fs.len())
+                .map(|jf| at(c, ik, jf))
+                .filter(|x| x.metrics.is_some())
+                .fold(None::<&'a Cell>, |best, x| {
+                    let v = |y: &Cell| y.metrics.map_or(f64::NEG_INFINITY, |m| m.forward_velocity);
+                    match best {
+                        Some(b) if v(b) >= v(x) => Some(b),
+                        _ => Some(x),
+                    }
+                })
+        })
+    };
+    let describe = |x: Option<&Cell>| match x.and_then(|x| x.metrics.map(|m| (x, m))) {
+        Some((x, m)) => format!(
+            "k_leg = {} N/m, ν = {} Hz, v = {:.3} m/s: D = {:.3} J, recovered {:.3} J, W⁺ {:.3} J \
+             per stance",
+            x.k,
+            x.f,
+            m.forward_velocity,
+            m.dissipated_per_stance,
+            m.recovered_per_stance,
+            m.energy_per_stance
+        ),
+        None => "no standing run".to_string(),
+    };
+    let (r1, r2) = (rule_cell(c1), rule_cell(c2));
+    let d_of = |x: Option<&Cell>| x.and_then(|x| x.metrics).map(|m| m.dissipated_per_stance);
+    let ratio = match (d_of(r1), d_of(r2)) {
+        (Some(a), Some(b)) if a > 0.0 => Some(b / a),
+        _ => None,
+    };
     part.claims.push(Claim::qualitative(
         "ch2.hexapod_fig_2_19_2_22.concept_2_dissipation_high_speed_stiffness",
         2,
         "concept 2 experiences large energy dissipation at high velocity and high joint stiffness",
-        corner.is_some_and(|d| d >= 0.8 * max_d),
-        corner,
-        "J",
-        format!("ours = dissipation per stance at the stiffest, fastest cell; holds if within 80 % of the grid's maximum ({max_d:.3} J). None = that run fell."),
+        ratio.is_some_and(|r| r > 1.0),
+        ratio,
+        "",
+        format!(
+            "ours = D₂/D₁, the dissipation per stance (dampers + contacts) of concept 2 over that \
+             of concept 1, each in the cell chosen by the rule 'fastest standing run at the \
+             highest grid stiffness that has a standing run'; holds if > 1. Concept 1: {}; \
+             concept 2: {}.",
+            describe(r1),
+            describe(r2)
+        ),
     ));
     // recovered energy falls with speed
     for (c, n) in [(c1, 1), (c2, 2)] {

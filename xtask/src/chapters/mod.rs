@@ -12,6 +12,8 @@ pub mod ch1;
 pub mod ch2;
 pub mod ch2_compliant;
 pub mod ch2_hexapod;
+pub mod ch2_hexapod_knee;
+pub mod ch2_hexapod_study;
 pub mod ch5;
 pub mod ch6;
 pub mod integrators;
@@ -39,6 +41,8 @@ pub fn registry() -> Vec<Experiment> {
     all.extend(ch2::experiments());
     all.extend(ch2_compliant::experiments());
     all.extend(ch2_hexapod::experiments());
+    all.extend(ch2_hexapod_knee::experiments());
+    all.extend(ch2_hexapod_study::experiments());
     all.extend(phs::experiments());
     all.extend(integrators::experiments());
     all.extend(vsa::experiments());

@@ -1,0 +1,587 @@
+//! Chapter 2.3: concept 3's "unexpected internal oscillations" (report §2.3.3), measured.
+//!
+//! The report dropped concept 3 (two segments joined by a knee, a linear foot spring and an
+//! upper lateral spring) because of internal oscillations it does not describe. We measure
+//! the relative motion of the passive leg joints over stiffness × frequency and split its
+//! spectrum into the gait band (f ≤ 4ν) and the internal band (f > 4ν); concepts 1 and 2 are
+//! measured the same way for comparison (docs/models/hexapod.md, "Concept 3: internal
+//! oscillations").
+
+use serde::Serialize;
+
+use hexapod_cpg::{Hexapod, JointKind, LegConcept, RunOptions};
+use phs_core::ode::{Direction, EventFunctions, Method, Record, SolverOptions, StopReason, solve};
+
+use super::Experiment;
+use super::ch2_hexapod::{Design, par_runs, run_options};
+use crate::harness::plot::{Plot, panel};
+use crate::harness::{ChapterPart, Claim, Ctx, DataTable, Figure, HarnessError, Result, Snapshot};
+
+/// The experiments of this module.
+pub fn experiments() -> Vec<Experiment> {
+    vec![Experiment {
+        id: "ch2.hexapod_concept_3_internal",
+        chapter: 2,
+        title: "§2.3.3: concept 3's internal oscillations vs stiffness and frequency",
+        run: internal,
+    }]
+}
+
+const ID: &str = "ch2.hexapod_concept_3_internal";
+
+/// Sampling interval of the joint coordinates (s): Nyquist 250 Hz, above the stiffest leg
+/// joint modes of the grid.
+const SAMPLE_DT: f64 = 0.002;
+/// The internal band starts above this multiple of the CPG frequency (above the gait's third
+/// harmonic; fixed before the runs).
+const INTERNAL_BAND: f64 = 4.0;
+/// The comparison frequency of concepts 1 and 2 (Hz).
+const COMPARE_F: f64 = 6.0;
+/// The explanation's exponent of the internal frequency in the stiffness: a spring–mass mode
+/// has f ∝ √k.
+const MODE_EXPONENT: f64 = 0.5;
+/// Accepted deviation of the fitted exponent (ours, fixed before the runs): the leg mode also
+/// couples to the stance contact and the decoupler, whose stiffness is fixed.
+const MODE_EXPONENT_TOL: f64 = 0.2;
+
+/// A passive leg joint: its coordinate index in the state and its type.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum JointType {
+    /// Revolute about the leg's x axis (lateral: concept 3's upper spring, concept 2's
+    /// femur–coxa and first femur–tibia DOF).
+    Lateral,
+    /// Revolute about the leg's y axis (fore-aft: concept 3's knee).
+    Knee,
+    /// Prismatic (concept 1's leg spring, concept 2's tarsus, concept 3's foot spring).
+    Linear,
+}
+
+/// The passive leg joints of a hexapod: those whose spring scales with k_leg (found by
+/// building the model at two stiffnesses through the public API).
+fn leg_joints(d: &Design, concept: LegConcept) -> hexapod_cpg::Result<Vec<(usize, JointType)>> {
+    let a = d.hexapod(concept)?;
+    let b = Design {
+        stiffness: 2.0 * d.stiffness,
+        ..*d
+    }
+    .hexapod(concept)?;
+    let off = a.multibody().joint_offset();
+    Ok(a.multibody()
+        .bodies()
+        .iter()
+        .zip(b.multibody().bodies())
+        .enumerate()
+        .filter(|(_, (x, y))| {
+            x.spring.stiffness > 0.0 && y.spring.stiffness > 1.5 * x.spring.stiffness
+        })
+        .map(|(j, (x, _))| {
+            let t = match x.kind {
+                JointKind::Prismatic => JointType::Linear,
+                _ if x.axis.x.abs() > x.axis.y.abs() => JointType::Lateral,
+                _ => JointType::Knee,
+            };
+            (off + j, t)
+        })
+        .collect())
+}
+
+/// Fall and flip events, as `Hexapod::run`'s.
+struct Falls<'a> {
+    hex: &'a Hexapod,
+    opts: RunOptions,
+}
+
+impl EventFunctions for Falls<'_> {
+    fn count(&self) -> usize {
+        2
+    }
+    fn eval(&self, _t: f64, x: &[f64], g: &mut [f64]) {
+        let mb = self.hex.multibody();
+        let pose = mb.base_pose(&x[..mb.nq()]);
+        let r = pose.rotation.to_rotation_matrix();
+        g[0] = pose.translation.vector.z - self.opts.fall_height;
+        g[1] = r.matrix()[(2, 2)] - self.opts.max_tilt.cos();
+    }
+    fn direction(&self, _i: usize) -> Direction {
+        Direction::Falling
+    }
+}
+
+/// Result of one cell.
+#[derive(Clone, Debug)]
+struct Cell {
+    concept: LegConcept,
+    k: f64,
+    f: f64,
+    fell_at: Option<f64>,
+    /// Which fall event stopped the run: 0 = body centre low, 1 = tilt.
+    fall_event: Option<usize>,
+    /// Largest |angle| of a fore-aft revolute leg joint (concept 3: the knee) over the whole
+    /// run (rad): the knee's deflection, NaN if the concept has none.
+    knee_max: f64,
+    /// Mean over the passive joints of the share of their power above 4ν.
+    internal_fraction: f64,
+    /// Highest local maximum of the mean normalised spectrum in the internal band (Hz).
+    internal_frequency: f64,
+    /// RMS of the joint coordinate about its mean, averaged over legs, per type
+    /// (rad, rad, m; NaN if the concept has no such joint).
+    rms: [f64; 3],
+    /// Forward velocity over the window (m/s).
+    velocity: f64,
+}
+
+/// Power spectrum (one-sided, bins 1..n/2) of `x` after removing its mean and applying a Hann
+/// window; bin k is at k/(n dt).
+fn spectrum(x: &[f64]) -> Vec<f64> {
+    let n = x.len();
+    let mean = x.iter().sum::<f64>() / n.max(1) as f64;
+    let w: Vec<f64> = x
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let h = 0.5 - 0.5 * (std::f64::consts::TAU * i as f64 / n as f64).cos();
+            (v - mean) * h
+        })
+        .collect();
+    (1..=n / 2)
+        .map(|k| {
+            let (mut re, mut im) = (0.0, 0.0);
+            for (i, v) in w.iter().enumerate() {
+                let a = std::f64::consts::TAU * (k * i % n) as f64 / n as f64;
+                re += v * a.cos();
+                im -= v * a.sin();
+            }
+            re * re + im * im
+        })
+        .collect()
+}
+
+fn rms_about_mean(x: &[f64]) -> f64 {
+    let n = x.len().max(1) as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt()
+}
+
+fn simulate(concept: LegConcept, k: f64, f: f64, opts: &RunOptions) -> Result<Cell> {
+    let err = |e: hexapod_cpg::Error| HarnessError::experiment(ID, e);
+    let d = Design::at(k, f);
+    let hex = d.hexapod(concept).map_err(err)?;
+    let joints = leg_joints(&d, concept).map_err(err)?;
+    let x0 = hex.initial_state(0.001).map_err(err)?;
+    let n = (opts.duration / SAMPLE_DT).floor() as usize;
+    let times: Vec<f64> = (1..=n).map(|i| i as f64 * SAMPLE_DT).collect();
+    let so = SolverOptions::new(opts.rtol, opts.atol)
+        .and_then(|s| s.with_max_steps(opts.max_steps))
+        .map_err(|e| HarnessError::experiment(ID, e))?
+        .with_record(Record::Times(times));
+    let ev = Falls {
+        hex: &hex,
+        opts: *opts,
+    };
+    let sol = solve(Method::Dopri5, &hex, 0.0, &x0, opts.duration, &ev, &so)
+        .map_err(|e| HarnessError::experiment(ID, e))?;
+    let (fell_at, fall_event) = match sol.stop {
+        StopReason::ReachedEnd => (None, None),
+        StopReason::Event { t, index } => (Some(t), Some(index)),
+    };
+    let knee_max = joints
+        .iter()
+        .filter(|(_, ty)| *ty == JointType::Knee)
+        .flat_map(|&(j, _)| sol.iter().map(move |(_, x)| x[j].abs()))
+        .fold(f64::NAN, f64::max);
+    let window: Vec<(f64, &[f64])> = sol
+        .iter()
+        .filter(|(t, _)| *t >= opts.settle - 1e-12)
+        .collect();
+    let mut cell = Cell {
+        concept,
+        k,
+        f,
+        fell_at,
+        fall_event,
+        knee_max,
+        internal_fraction: f64::NAN,
+        internal_frequency: f64::NAN,
+        rms: [f64::NAN; 3],
+        velocity: f64::NAN,
+    };
+    if fell_at.is_some() || window.len() < 8 {
+        return Ok(cell);
+    }
+    let nq = hex.multibody().nq();
+    let base_x = |x: &[f64]| hex.multibody().base_pose(&x[..nq]).translation.vector.x;
+    let (t0, x_first) = window[0];
+    let (t1, x_last) = window[window.len() - 1];
+    cell.velocity = (base_x(x_last) - base_x(x_first)) / (t1 - t0);
+    let df = 1.0 / (window.len() as f64 * SAMPLE_DT);
+    let mut mean_spec: Vec<f64> = Vec::new();
+    let mut fractions = Vec::new();
+    let mut rms_sum = [0.0; 3];
+    let mut rms_n = [0usize; 3];
+    for &(j, ty) in &joints {
+        let q: Vec<f64> = window.iter().map(|(_, x)| x[j]).collect();
+        let s = spectrum(&q);
+        let total: f64 = s.iter().sum();
+        let ti = ty as usize;
+        rms_sum[ti] += rms_about_mean(&q);
+        rms_n[ti] += 1;
+        if total <= 0.0 {
+            continue;
+        }
+        let internal: f64 = s
+            .iter()
+            .enumerate()
+            .filter(|(b, _)| (*b + 1) as f64 * df > INTERNAL_BAND * f)
+            .map(|(_, p)| p)
+            .sum();
+        fractions.push(internal / total);
+        if mean_spec.is_empty() {
+            mean_spec = vec![0.0; s.len()];
+        }
+        for (m, p) in mean_spec.iter_mut().zip(&s) {
+            *m += p / total;
+        }
+    }
+    cell.internal_fraction = fractions.iter().sum::<f64>() / fractions.len().max(1) as f64;
+    // the highest local maximum (a bin above both neighbours) in the internal band: the
+    // band's edge bin, where the gait harmonics' tail is largest, is not a peak
+    cell.internal_frequency = (1..mean_spec.len().saturating_sub(1))
+        .filter(|&b| (b + 1) as f64 * df > INTERNAL_BAND * f)
+        .filter(|&b| mean_spec[b] > mean_spec[b - 1] && mean_spec[b] > mean_spec[b + 1])
+        .map(|b| (b, &mean_spec[b]))
+        .fold((f64::NAN, f64::NEG_INFINITY), |(fb, pb), (b, &p)| {
+            if p > pb {
+                ((b + 1) as f64 * df, p)
+            } else {
+                (fb, pb)
+            }
+        })
+        .0;
+    for t in 0..3 {
+        if rms_n[t] > 0 {
+            cell.rms[t] = rms_sum[t] / rms_n[t] as f64;
+        }
+    }
+    Ok(cell)
+}
+
+fn internal(ctx: &Ctx) -> Result<ChapterPart> {
+    let opts = run_options(ctx);
+    let ks: Vec<f64> = ctx.pick(
+        vec![1000.0, 10000.0],
+        vec![300.0, 1000.0, 3000.0, 10000.0, 30000.0],
+    );
+    let fs: Vec<f64> = ctx.pick(vec![COMPARE_F], vec![4.0, COMPARE_F, 8.0]);
+    let mut specs: Vec<(LegConcept, f64, f64)> = Vec::new();
+    for &k in &ks {
+        for &f in &fs {
+            specs.push((LegConcept::Knee, k, f));
+        }
+    }
+    for c in [LegConcept::Slip, LegConcept::Insect] {
+        for &k in &ks {
+            specs.push((c, k, COMPARE_F));
+        }
+    }
+    let cells: Vec<Cell> = par_runs(ctx, "hexapod concept 3", &specs, |&(c, k, f)| {
+        simulate(c, k, f, &opts)
+    })?;
+    let get = |c: LegConcept, k: f64, f: f64| {
+        cells
+            .iter()
+            .find(|x| x.concept == c && x.k == k && x.f == f)
+    };
+    let mut part = ChapterPart::new();
+    // (a) concept 3 oscillates more internally than concepts 1 and 2 (report's reason)
+    let (mut more, mut compared) = (0, 0);
+    let mut listing = Vec::new();
+    for &k in &ks {
+        let fr = |c| get(c, k, COMPARE_F).map_or(f64::NAN, |x| x.internal_fraction);
+        let (a, b, c) = (
+            fr(LegConcept::Slip),
+            fr(LegConcept::Insect),
+            fr(LegConcept::Knee),
+        );
+        listing.push(format!("k = {k}: {a:.3} / {b:.3} / {c:.3}"));
+        if a.is_finite() && b.is_finite() && c.is_finite() {
+            compared += 1;
+            if c > a && c > b {
+                more += 1;
+            }
+        }
+    }
+    let falls: Vec<String> = cells
+        .iter()
+        .filter_map(|x| {
+            x.fell_at.map(|t| {
+                format!(
+                    "concept {} k = {} ν = {}: {t:.2} s",
+                    x.concept.number(),
+                    x.k,
+                    x.f
+                )
+            })
+        })
+        .collect();
+    part.claims.push(Claim::qualitative(
+        format!("{ID}.concept_3_more_internal_motion"),
+        2,
+        "concept 3 experiences internal oscillations: more of its leg-joint motion lies above the \
+         gait band than for concepts 1 and 2 (the reason the report dropped it)",
+        compared > 0 && 2 * more > compared,
+        Some(more as f64 / compared.max(1) as f64),
+        "",
+        format!(
+            "ours = fraction of stiffnesses (ν = {COMPARE_F} Hz, all three concepts standing) at \
+             which concept 3's internal fraction (share of passive-joint power above {INTERNAL_BAND}ν, \
+             joint-averaged) exceeds both others' ({more} of {compared}); concept 1 / 2 / 3: {}. \
+             Falls: {}. Our concept 3 geometry is ours (docs/models/hexapod.md); the report's \
+             'poor design decisions' are not described.",
+            listing.join("; "),
+            if falls.is_empty() { "none".to_string() } else { falls.join(", ") }
+        ),
+    ));
+    // (a') robustness: concept 3 falls more often than concepts 1 and 2
+    let fall_share = |c: LegConcept, f: f64| {
+        let row: Vec<&Cell> = ks.iter().filter_map(|&k| get(c, k, f)).collect();
+        row.iter().filter(|x| x.fell_at.is_some()).count() as f64 / row.len().max(1) as f64
+    };
+    let (s1, s2, s3) = (
+        fall_share(LegConcept::Slip, COMPARE_F),
+        fall_share(LegConcept::Insect, COMPARE_F),
+        fall_share(LegConcept::Knee, COMPARE_F),
+    );
+    let knee_listing: Vec<String> = cells
+        .iter()
+        .filter(|x| x.concept == LegConcept::Knee)
+        .map(|x| {
+            format!(
+                "k = {} ν = {}: {:.2} rad{}",
+                x.k,
+                x.f,
+                x.knee_max,
+                match (x.fell_at, x.fall_event) {
+                    (Some(t), Some(0)) => format!(" (body down at {t:.2} s)"),
+                    (Some(t), _) => format!(" (flipped at {t:.2} s)"),
+                    _ => String::new(),
+                }
+            )
+        })
+        .collect();
+    part.claims.push(Claim::qualitative(
+        format!("{ID}.concept_3_falls_most"),
+        2,
+        "concept 3 is the least usable design: it falls at more stiffness settings than concepts \
+         1 and 2 (a reading of the report's reason for dropping it)",
+        s3 > s1 && s3 > s2,
+        Some(s3),
+        "",
+        format!(
+            "ours = share of the {} stiffnesses at ν = {COMPARE_F} Hz at which concept 3 falls \
+             (concepts 1 / 2 / 3: {s1:.2} / {s2:.2} / {s3:.2}). Largest knee deflection over \
+             each concept-3 run: {}. A soft knee with a short lever arm (0.028 m, \
+             docs/models/hexapod.md) deflects statically by about m g/(3·2 k_leg·0.028 m) \
+             (0.58 rad at 300 N/m) under a tripod's share of the weight.",
+            ks.len(),
+            knee_listing.join(", ")
+        ),
+    ));
+    // (b) explanation: the internal frequency is a leg-joint spring–mass mode, f ∝ k^α
+    let pts: Vec<(f64, f64)> = cells
+        .iter()
+        .filter(|x| x.concept == LegConcept::Knee && x.internal_frequency.is_finite())
+        .map(|x| (x.k.ln(), x.internal_frequency.ln()))
+        .collect();
+    let alpha = slope(&pts);
+    part.claims.push(Claim::qualitative(
+        format!("{ID}.concept_3_internal_frequency_exponent"),
+        2,
+        "beyond the report (explanation): concept 3's internal oscillation is a spring–mass mode \
+         of its leg joints, its frequency growing as k_leg^α with α ≈ 0.5",
+        alpha.is_some_and(|a| (a - MODE_EXPONENT).abs() <= MODE_EXPONENT_TOL),
+        alpha,
+        "",
+        format!(
+            "ours = least-squares slope of ln(internal frequency) on ln(k_leg) over the {} \
+             standing concept-3 cells; holds if within ±{MODE_EXPONENT_TOL} of {MODE_EXPONENT} \
+             (tolerance fixed before the runs). Internal frequencies (Hz; NaN = fell or no \
+             peak), in multiples of ν: a value near an integer is a higher gait harmonic rather \
+             than a free leg mode: {}.",
+            pts.len(),
+            cells
+                .iter()
+                .filter(|x| x.concept == LegConcept::Knee)
+                .map(|x| format!(
+                    "k = {} ν = {}: {:.1} ({:.2}ν)",
+                    x.k,
+                    x.f,
+                    x.internal_frequency,
+                    x.internal_frequency / x.f
+                ))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    ));
+    // figure
+    let logk = |k: f64| k.log10();
+    let mut p_frac = Plot::new(
+        "share of leg-joint motion above 4ν",
+        "log10 k_leg (N/m)",
+        "internal fraction",
+    );
+    let mut p_freq = Plot::new(
+        "internal frequency (concept 3)",
+        "log10 k_leg (N/m)",
+        "log10 peak frequency above 4ν (Hz)",
+    );
+    let mut p_rms = Plot::new(
+        "concept 3 joint motion (RMS about mean)",
+        "log10 k_leg (N/m)",
+        "log10 RMS (rad or m)",
+    );
+    for &f in &fs {
+        let row: Vec<&Cell> = ks
+            .iter()
+            .filter_map(|&k| get(LegConcept::Knee, k, f))
+            .filter(|x| x.fell_at.is_none())
+            .collect();
+        p_frac = p_frac.line(
+            &format!("concept 3, ν = {f} Hz"),
+            row.iter()
+                .map(|x| (logk(x.k), x.internal_fraction))
+                .collect(),
+        );
+        p_freq = p_freq.line(
+            &format!("ν = {f} Hz"),
+            row.iter()
+                .filter(|x| x.internal_frequency.is_finite())
+                .map(|x| (logk(x.k), x.internal_frequency.log10()))
+                .collect(),
+        );
+        if f == COMPARE_F {
+            for (ti, name) in [
+                (0, "lateral (rad)"),
+                (1, "knee (rad)"),
+                (2, "foot spring (m)"),
+            ] {
+                p_rms = p_rms.line(
+                    name,
+                    row.iter()
+                        .filter(|x| x.rms[ti] > 0.0)
+                        .map(|x| (logk(x.k), x.rms[ti].log10()))
+                        .collect(),
+                );
+            }
+        }
+    }
+    for c in [LegConcept::Slip, LegConcept::Insect] {
+        p_frac = p_frac.dashed(
+            &format!("concept {}, ν = {COMPARE_F} Hz", c.number()),
+            ks.iter()
+                .filter_map(|&k| get(c, k, COMPARE_F))
+                .filter(|x| x.fell_at.is_none())
+                .map(|x| (logk(x.k), x.internal_fraction))
+                .collect(),
+        );
+    }
+    if let (Some(a), Some(&(x0, y0))) = (alpha, pts.first()) {
+        let (k0, k1) = (ks[0], ks[ks.len() - 1]);
+        let line = |e: f64| {
+            vec![
+                (
+                    logk(k0),
+                    (y0 + e * (k0.ln() - x0)) / std::f64::consts::LN_10,
+                ),
+                (
+                    logk(k1),
+                    (y0 + e * (k1.ln() - x0)) / std::f64::consts::LN_10,
+                ),
+            ]
+        };
+        p_freq = p_freq
+            .dashed(&format!("fit α = {a:.2}"), line(a))
+            .dashed("√k (α = 0.5)", line(MODE_EXPONENT));
+    }
+    part.figures.push(Figure::new(
+        "fig_hexapod_concept_3_internal",
+        None,
+        format!(
+            "Concept 3's internal oscillations (report §2.3.3 gives no figure): share of the \
+             passive leg-joint motion above {INTERNAL_BAND}ν (the gait's third harmonic) vs leg \
+             stiffness, with concepts 1 and 2 at ν = {COMPARE_F} Hz; the frequency of the internal \
+             peak with a √k reference; RMS relative motion of the lateral joint, knee and foot \
+             spring. Fallen runs are missing."
+        ),
+        panel(&[p_frac.render(), p_freq.render(), p_rms.render()], 3),
+    ));
+    part.tables.push(DataTable::new(
+        "hexapod_concept_3_internal",
+        &[
+            "concept",
+            "k_leg_N_per_m",
+            "frequency_Hz",
+            "fell_at_s",
+            "velocity_m_s",
+            "internal_fraction",
+            "internal_frequency_Hz",
+            "rms_lateral_rad",
+            "rms_knee_rad",
+            "rms_linear_m",
+            "knee_max_rad",
+            "fall_event",
+        ],
+        cells
+            .iter()
+            .map(|x| {
+                vec![
+                    f64::from(x.concept.number()),
+                    x.k,
+                    x.f,
+                    x.fell_at.unwrap_or(f64::NAN),
+                    x.velocity,
+                    x.internal_fraction,
+                    x.internal_frequency,
+                    x.rms[0],
+                    x.rms[1],
+                    x.rms[2],
+                    x.knee_max,
+                    x.fall_event.map_or(f64::NAN, |e| e as f64),
+                ]
+            })
+            .collect(),
+    ));
+    #[derive(Serialize)]
+    struct Snap {
+        concept: u32,
+        k: f64,
+        f: f64,
+        fell_at: Option<f64>,
+        internal_fraction: Option<f64>,
+        internal_frequency_hz: Option<f64>,
+    }
+    let fin = |v: f64| v.is_finite().then_some(v);
+    let snap: Vec<Snap> = cells
+        .iter()
+        .map(|x| Snap {
+            concept: x.concept.number(),
+            k: x.k,
+            f: x.f,
+            fell_at: x.fell_at,
+            internal_fraction: fin(x.internal_fraction),
+            internal_frequency_hz: fin(x.internal_frequency),
+        })
+        .collect();
+    part.snapshots
+        .push(Snapshot::new("ch2_hexapod_concept_3_internal", &snap, 3));
+    Ok(part)
+}
+
+/// Least-squares slope of y on x; `None` for fewer than two distinct x.
+fn slope(pts: &[(f64, f64)]) -> Option<f64> {
+    let n = pts.len() as f64;
+    let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
+    let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    (pts.len() >= 2 && sxx > 1e-12).then(|| sxy / sxx)
+}

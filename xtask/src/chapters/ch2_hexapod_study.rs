@@ -1,0 +1,582 @@
+//! Chapter 2.3: a gait-parameter design study of the hexapod (beyond the report's grid).
+//!
+//! The grid of Figures 2.19–2.22 runs one gait. The report gives none of its gait
+//! parameters, so this study asks which speeds our model reaches when the CPG amplitude, the
+//! foot-lift ratio, the servo gains, the frequency and the leg stiffness are chosen by a design
+//! rule fixed beforehand (docs/models/hexapod.md, "Gait-parameter design study"): maximise the
+//! forward velocity among admissible runs (no fall, RMS height ≤ 10 mm, RMS pitch ≤ 0.1 rad),
+//! by greedy coordinate ascent from the nominal tripod.
+
+use serde::Serialize;
+
+use hexapod_cpg::{LegConcept, Metrics, RunOptions, RunOutcome};
+
+use super::Experiment;
+use super::ch2_hexapod::{Design, par_runs, run_options};
+use crate::harness::plot::{Plot, panel};
+use crate::harness::{
+    ChapterPart, Claim, Ctx, DataTable, Figure, HarnessError, Result, Snapshot, Tolerance,
+};
+
+/// The experiments of this module.
+pub fn experiments() -> Vec<Experiment> {
+    vec![Experiment {
+        id: "ch2.hexapod_design_study",
+        chapter: 2,
+        title: "§2.3.3: gait-parameter design study — which speeds the model reaches (beyond the report)",
+        run: study,
+    }]
+}
+
+const ID: &str = "ch2.hexapod_design_study";
+
+/// Admissible ("stable running"): RMS body-height oscillation at most 10 mm (2.5× the
+/// smooth-running threshold; fixed before the study, docs/models/hexapod.md).
+const ADMISSIBLE_HEIGHT_RMS: f64 = 0.010;
+/// Admissible: RMS pitch oscillation at most 0.1 rad (3.3× the smooth-running threshold).
+const ADMISSIBLE_PITCH_RMS: f64 = 0.1;
+/// The report's speed for both concepts ("stable running at velocities above 2 m/s", m/s).
+const REPORT_ABOVE: f64 = 2.0;
+
+/// A swept gait parameter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Param {
+    Amplitude,
+    LiftRatio,
+    Gain,
+    Frequency,
+    Stiffness,
+}
+
+impl Param {
+    /// The search order of the greedy coordinate ascent.
+    const ORDER: [Param; 5] = [
+        Param::Amplitude,
+        Param::LiftRatio,
+        Param::Gain,
+        Param::Frequency,
+        Param::Stiffness,
+    ];
+
+    fn name(self) -> &'static str {
+        match self {
+            Param::Amplitude => "amplitude",
+            Param::LiftRatio => "lift_ratio",
+            Param::Gain => "servo_gain",
+            Param::Frequency => "frequency",
+            Param::Stiffness => "stiffness",
+        }
+    }
+
+    fn label(self) -> &'static str {
+        match self {
+            Param::Amplitude => "CPG amplitude R (rad)",
+            Param::LiftRatio => "lift ratio λ (lift = λR)",
+            Param::Gain => "servo gain factor g",
+            Param::Frequency => "CPG frequency ν (Hz)",
+            Param::Stiffness => "log10 leg stiffness k_leg (N/m)",
+        }
+    }
+
+    /// The grid of the parameter (docs/models/hexapod.md); quick mode sweeps R only.
+    fn grid(self, ctx: &Ctx) -> Vec<f64> {
+        let n = Design::NOMINAL;
+        match self {
+            Param::Amplitude => ctx.pick(vec![0.35, 0.5], vec![0.25, 0.35, 0.45, 0.55]),
+            Param::LiftRatio => ctx.pick(vec![n.lift_ratio], vec![0.25, 0.5, 0.75, 1.0]),
+            Param::Gain => ctx.pick(vec![n.gain], vec![0.5, 1.0, 2.0]),
+            Param::Frequency => ctx.pick(vec![n.frequency], vec![4.0, 5.0, 6.0, 8.0, 10.0]),
+            Param::Stiffness => ctx.pick(vec![n.stiffness], vec![1000.0, 3000.0, 10000.0]),
+        }
+    }
+
+    fn get(self, d: &Design) -> f64 {
+        match self {
+            Param::Amplitude => d.amplitude,
+            Param::LiftRatio => d.lift_ratio,
+            Param::Gain => d.gain,
+            Param::Frequency => d.frequency,
+            Param::Stiffness => d.stiffness,
+        }
+    }
+
+    fn set(self, d: Design, v: f64) -> Design {
+        let mut d = d;
+        match self {
+            Param::Amplitude => d.amplitude = v,
+            Param::LiftRatio => d.lift_ratio = v,
+            Param::Gain => d.gain = v,
+            Param::Frequency => d.frequency = v,
+            Param::Stiffness => d.stiffness = v,
+        }
+        d
+    }
+
+    /// Abscissa of the figure.
+    fn axis(self, v: f64) -> f64 {
+        if self == Param::Stiffness {
+            v.log10()
+        } else {
+            v
+        }
+    }
+}
+
+/// One simulated design.
+#[derive(Clone, Copy, Debug)]
+struct Run {
+    concept: LegConcept,
+    design: Design,
+    fell_at: Option<f64>,
+    metrics: Option<Metrics>,
+}
+
+impl Run {
+    /// The design rule's admissibility: completed, RMS height and pitch within the bounds.
+    fn admissible(&self) -> bool {
+        self.metrics.is_some_and(|m| {
+            m.height_rms <= ADMISSIBLE_HEIGHT_RMS && m.pitch_rms <= ADMISSIBLE_PITCH_RMS
+        })
+    }
+
+    fn velocity(&self) -> Option<f64> {
+        self.metrics.map(|m| m.forward_velocity)
+    }
+}
+
+fn simulate(concept: LegConcept, design: Design, opts: &RunOptions) -> Result<Run> {
+    let err = |e: hexapod_cpg::Error| HarnessError::experiment(ID, e);
+    let r = design
+        .hexapod(concept)
+        .map_err(err)?
+        .run(opts)
+        .map_err(err)?;
+    Ok(Run {
+        concept,
+        design,
+        fell_at: match r.outcome {
+            RunOutcome::Completed => None,
+            RunOutcome::Fell { t, .. } => Some(t),
+        },
+        metrics: r.metrics,
+    })
+}
+
+/// Runs of the designs not yet in `cache` (in parallel, appended in index order).
+fn run_missing(
+    cache: &mut Vec<Run>,
+    specs: &[(LegConcept, Design)],
+    opts: &RunOptions,
+    ctx: &Ctx,
+) -> Result<()> {
+    let mut todo: Vec<(LegConcept, Design)> = Vec::new();
+    for &(c, d) in specs {
+        let known = cache.iter().any(|r| r.concept == c && r.design == d);
+        if !known && !todo.contains(&(c, d)) {
+            todo.push((c, d));
+        }
+    }
+    let new = par_runs(ctx, "hexapod design study", &todo, |&(c, d)| {
+        simulate(c, d, opts)
+    })?;
+    cache.extend(new);
+    Ok(())
+}
+
+fn lookup(cache: &[Run], c: LegConcept, d: Design) -> Run {
+    cache
+        .iter()
+        .copied()
+        .find(|r| r.concept == c && r.design == d)
+        .unwrap_or(Run {
+            concept: c,
+            design: d,
+            fell_at: None,
+            metrics: None,
+        })
+}
+
+/// One stage of the ascent for one concept: the sweep and the chosen value.
+#[derive(Clone, Debug)]
+struct Stage {
+    param: Param,
+    concept: LegConcept,
+    runs: Vec<Run>,
+    chosen: f64,
+}
+
+impl Stage {
+    /// Velocities of the admissible runs of the sweep.
+    fn admissible_speeds(&self) -> Vec<f64> {
+        self.runs
+            .iter()
+            .filter(|r| r.admissible())
+            .filter_map(Run::velocity)
+            .collect()
+    }
+}
+
+fn study(ctx: &Ctx) -> Result<ChapterPart> {
+    let opts = run_options(ctx);
+    let concepts = [LegConcept::Slip, LegConcept::Insect];
+    let mut design = [Design::NOMINAL; 2];
+    let mut cache: Vec<Run> = Vec::new();
+    let mut stages: Vec<Stage> = Vec::new();
+    for param in Param::ORDER {
+        let grid = param.grid(ctx);
+        let specs: Vec<(LegConcept, Design)> = concepts
+            .iter()
+            .zip(&design)
+            .flat_map(|(&c, &d)| grid.iter().map(move |&v| (c, param.set(d, v))))
+            .collect();
+        run_missing(&mut cache, &specs, &opts, ctx)?;
+        for (ci, &c) in concepts.iter().enumerate() {
+            let runs: Vec<Run> = grid
+                .iter()
+                .map(|&v| lookup(&cache, c, param.set(design[ci], v)))
+                .collect();
+            // best admissible; ties keep the earlier grid value; none: keep the incumbent
+            let best = runs
+                .iter()
+                .filter(|r| r.admissible())
+                .fold(None::<&Run>, |b, r| match (b, r.velocity()) {
+                    (Some(b), Some(v)) if v <= b.velocity().unwrap_or(f64::NEG_INFINITY) => Some(b),
+                    _ => Some(r),
+                });
+            if let Some(b) = best {
+                design[ci] = b.design;
+            }
+            stages.push(Stage {
+                param,
+                concept: c,
+                runs,
+                chosen: param.get(&design[ci]),
+            });
+        }
+    }
+    // both concepts at concept 1's design: the same excitation (report: "at the same tripod
+    // excitation frequency")
+    let same = [
+        (LegConcept::Slip, design[0]),
+        (LegConcept::Insect, design[0]),
+    ];
+    run_missing(&mut cache, &same, &opts, ctx)?;
+    let best: Vec<Run> = concepts
+        .iter()
+        .zip(&design)
+        .map(|(&c, &d)| lookup(&cache, c, d))
+        .collect();
+    // chosen values on the edge of their grid: the optimum may lie outside the swept range
+    let edges: Vec<String> = concepts
+        .iter()
+        .zip(&design)
+        .map(|(c, d)| {
+            let e: Vec<String> = Param::ORDER
+                .iter()
+                .filter(|p| {
+                    let g = p.grid(ctx);
+                    let v = p.get(d);
+                    g.len() > 1 && (v == g[0] || v == g[g.len() - 1])
+                })
+                .map(|p| format!("{} = {}", p.name(), p.get(d)))
+                .collect();
+            format!(
+                "concept {}: {}",
+                c.number(),
+                if e.is_empty() {
+                    "none".into()
+                } else {
+                    e.join(", ")
+                }
+            )
+        })
+        .collect();
+    let mut part = ChapterPart::new();
+    claims(
+        &mut part,
+        &best,
+        &stages,
+        &cache,
+        design[0],
+        &edges.join("; "),
+    );
+    figure(&mut part, &stages, ctx);
+    table(&mut part, &stages, &design);
+    #[derive(Serialize)]
+    struct SnapBest {
+        concept: u32,
+        design: Design,
+        velocity_m_s: Option<f64>,
+        admissible: bool,
+    }
+    #[derive(Serialize)]
+    struct SnapStage {
+        concept: u32,
+        param: &'static str,
+        chosen: f64,
+        speeds: Vec<Option<f64>>,
+    }
+    let snap_best: Vec<SnapBest> = best
+        .iter()
+        .map(|r| SnapBest {
+            concept: r.concept.number(),
+            design: r.design,
+            velocity_m_s: r.velocity(),
+            admissible: r.admissible(),
+        })
+        .collect();
+    let snap_stages: Vec<SnapStage> = stages
+        .iter()
+        .map(|s| SnapStage {
+            concept: s.concept.number(),
+            param: s.param.name(),
+            chosen: s.chosen,
+            speeds: s.runs.iter().map(Run::velocity).collect(),
+        })
+        .collect();
+    part.snapshots.push(Snapshot::new(
+        "ch2_hexapod_design_study_best",
+        &snap_best,
+        3,
+    ));
+    part.snapshots.push(Snapshot::new(
+        "ch2_hexapod_design_study_stages",
+        &snap_stages,
+        3,
+    ));
+    Ok(part)
+}
+
+fn describe(d: &Design) -> String {
+    format!(
+        "R = {} rad, λ = {}, g = {} (k_p = {} N·m/rad), ν = {} Hz, k_leg = {} N/m",
+        d.amplitude,
+        d.lift_ratio,
+        d.gain,
+        20.0 * d.gain,
+        d.frequency,
+        d.stiffness
+    )
+}
+
+fn claims(
+    part: &mut ChapterPart,
+    best: &[Run],
+    stages: &[Stage],
+    cache: &[Run],
+    d1: Design,
+    edges: &str,
+) {
+    let rule = format!(
+        "Design rule fixed before the study (docs/models/hexapod.md): maximise the mean forward \
+         velocity among admissible runs (3 s, no fall, RMS height ≤ {} mm, RMS pitch ≤ {} rad) \
+         by greedy coordinate ascent R → λ → g → ν → k_leg from the nominal tripod; our \
+         robot's geometry is ours, not the report's (unknown). Chosen values on the edge of \
+         their grid (the optimum may lie beyond it): {edges}. The ascent is greedy: it finds a \
+         good design, not necessarily the best of the whole grid.",
+        ADMISSIBLE_HEIGHT_RMS * 1e3,
+        ADMISSIBLE_PITCH_RMS
+    );
+    let n_runs = cache.len();
+    for r in best {
+        let n = r.concept.number();
+        let v = r.velocity().filter(|_| r.admissible());
+        part.claims.push(Claim::qualitative(
+            format!("{ID}.concept_{n}_above_2_m_s"),
+            2,
+            format!(
+                "concept {n}: stable running above 2 m/s with an open-loop tripod gait, with \
+                 gait parameters chosen by our design rule"
+            ),
+            v.is_some_and(|v| v > REPORT_ABOVE),
+            v,
+            "m/s",
+            format!(
+                "ours = the speed of the chosen design ({}); {n_runs} runs in all. {rule}",
+                describe(&r.design)
+            ),
+        ));
+    }
+    let v2 = best[1].velocity().filter(|_| best[1].admissible());
+    part.claims.push(Claim::compare(
+        format!("{ID}.concept_2_top_speed"),
+        2,
+        "concept 2 achieves speeds of up to 3 m/s, with gait parameters chosen by our design rule",
+        3.0,
+        v2.unwrap_or(f64::NAN),
+        "m/s",
+        Tolerance::Abs(0.5),
+        format!(
+            "Tolerance ±0.5 m/s: the report prints one significant digit. ours = the speed of \
+             concept 2's chosen design ({}). {rule}",
+            describe(&best[1].design)
+        ),
+    ));
+    let a = lookup(cache, LegConcept::Slip, d1);
+    let b = lookup(cache, LegConcept::Insect, d1);
+    let (va, vb) = (a.velocity(), b.velocity());
+    part.claims.push(Claim::qualitative(
+        format!("{ID}.concept_2_faster_same_frequency"),
+        2,
+        "concept 2 reaches higher speeds than concept 1 at the same tripod excitation, at \
+         concept 1's chosen design",
+        matches!((va, vb), (Some(a), Some(b)) if b > a),
+        match (va, vb) {
+            (Some(a), Some(b)) => Some(b - a),
+            _ => None,
+        },
+        "m/s",
+        format!(
+            "ours = v₂ − v₁, both concepts run with concept 1's chosen design ({}): {va:?} vs \
+             {vb:?} m/s (None = fell; admissible: {} / {}).",
+            describe(&d1),
+            a.admissible(),
+            b.admissible()
+        ),
+    ));
+    // sensitivity: does the "above 2 m/s" verdict depend on each parameter?
+    for s in stages {
+        let n = s.concept.number();
+        let speeds = s.admissible_speeds();
+        let above = speeds.iter().filter(|&&v| v > REPORT_ABOVE).count();
+        let (lo, hi) = speeds
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        let listing: Vec<String> = s
+            .runs
+            .iter()
+            .map(|r| {
+                let v = s.param.get(&r.design);
+                match (r.velocity(), r.fell_at) {
+                    (Some(u), _) => format!(
+                        "{v}: {u:.3} m/s{}",
+                        if r.admissible() { "" } else { " (shaky)" }
+                    ),
+                    (None, Some(t)) => format!("{v}: fell at {t:.2} s"),
+                    (None, None) => format!("{v}: —"),
+                }
+            })
+            .collect();
+        part.claims.push(Claim::qualitative(
+            format!("{ID}.concept_{n}_verdict_robust_{}", s.param.name()),
+            2,
+            format!(
+                "beyond the report: the verdict of 'concept {n} runs above 2 m/s' is the same \
+                 for every admissible value of the {} (one-at-a-time sweep)",
+                s.param.label()
+            ),
+            !speeds.is_empty() && (above == 0 || above == speeds.len()),
+            (!speeds.is_empty()).then_some(hi - lo),
+            "m/s",
+            format!(
+                "ours = the velocity span of the admissible runs of the sweep ({above} of {} \
+                 above 2 m/s); sweep with the parameters chosen before this stage: {}; chosen \
+                 value {}.",
+                speeds.len(),
+                listing.join(", "),
+                s.chosen
+            ),
+        ));
+    }
+}
+
+fn figure(part: &mut ChapterPart, stages: &[Stage], ctx: &Ctx) {
+    let mut svgs = Vec::new();
+    for param in Param::ORDER {
+        let mut plot = Plot::new(
+            &format!("velocity vs {}", param.name().replace('_', " ")),
+            param.label(),
+            "forward velocity (m/s)",
+        );
+        for s in stages.iter().filter(|s| s.param == param) {
+            let n = s.concept.number();
+            let pts = |admissible_only: bool| -> Vec<(f64, f64)> {
+                s.runs
+                    .iter()
+                    .filter(|r| !admissible_only || r.admissible())
+                    .filter_map(|r| Some((param.axis(param.get(&r.design)), r.velocity()?)))
+                    .collect()
+            };
+            plot = plot
+                .dashed(&format!("concept {n}, standing"), pts(false))
+                .scatter(&format!("concept {n}, admissible"), pts(true));
+        }
+        svgs.push(
+            plot.hline(2.0, "2 m/s (report)")
+                .hline(3.0, "3 m/s (report, concept 2)")
+                .render(),
+        );
+    }
+    part.figures.push(Figure::new(
+        "fig_hexapod_design_study",
+        None,
+        format!(
+            "Gait-parameter design study (greedy coordinate ascent, one panel per stage in search \
+             order): forward velocity of every standing run of the sweep (dashed) and of the \
+             admissible ones (dots: RMS height ≤ 10 mm, RMS pitch ≤ 0.1 rad); fallen runs are \
+             missing. Horizontal lines: the report's 2 and 3 m/s.{}",
+            if ctx.quick {
+                " Quick mode: amplitude only."
+            } else {
+                ""
+            }
+        ),
+        panel(&svgs, 3),
+    ));
+}
+
+fn table(part: &mut ChapterPart, stages: &[Stage], design: &[Design; 2]) {
+    let mut rows = Vec::new();
+    for (si, s) in stages.iter().enumerate() {
+        for r in &s.runs {
+            let m = r.metrics;
+            let g = |f: fn(&Metrics) -> f64| m.as_ref().map_or(f64::NAN, f);
+            let d = r.design;
+            let ci = usize::from(s.concept == LegConcept::Insect);
+            rows.push(vec![
+                f64::from(s.concept.number()),
+                (si / 2) as f64,
+                d.amplitude,
+                d.lift_ratio,
+                d.gain,
+                d.frequency,
+                d.stiffness,
+                r.fell_at.unwrap_or(f64::NAN),
+                g(|m| m.forward_velocity),
+                g(|m| m.height_rms),
+                g(|m| m.pitch_rms),
+                g(|m| m.mean_pitch),
+                g(|m| m.duty_factor),
+                g(|m| m.specific_resistance),
+                g(|m| m.energy_per_stance),
+                if r.admissible() { 1.0 } else { 0.0 },
+                if d == design[ci] { 1.0 } else { 0.0 },
+            ]);
+        }
+    }
+    part.tables.push(DataTable::new(
+        "hexapod_design_study",
+        &[
+            "concept",
+            "stage",
+            "amplitude_rad",
+            "lift_ratio",
+            "servo_gain",
+            "frequency_Hz",
+            "k_leg_N_per_m",
+            "fell_at_s",
+            "velocity_m_s",
+            "height_rms_m",
+            "pitch_rms_rad",
+            "mean_pitch_rad",
+            "duty_factor",
+            "specific_resistance",
+            "energy_per_stance_J",
+            "admissible",
+            "chosen",
+        ],
+        rows,
+    ));
+}
