@@ -64,9 +64,26 @@ pub fn experiments() -> Vec<Experiment> {
             title: "Figure 2.13: stable stiffness range and robustness over (ζ_st, K)",
             run: fig_2_13,
         },
+        Experiment {
+            id: "ch2.compliant_stiffness_schedule",
+            chapter: 2,
+            title: "Beyond §2.2.3: leg stiffness scheduled with the slope keeps robustness",
+            run: stiffness_schedule,
+        },
+        Experiment {
+            id: "ch2.compliant_table_2_1_hypotheses",
+            chapter: 2,
+            title: "Table 2.1: which chart, section or ground model gives the report's eigenvalues",
+            run: table_2_1_hypotheses,
+        },
     ]
 }
 
+/// Stance damping ratios of the Figure 2.13 grid: two in each of the report's three regions
+/// (ζ_st < 0.13, 0.13–0.25, > 0.25).
+const FIG_2_13_ZETAS: [f64; 6] = [0.06, 0.10, 0.15, 0.20, 0.30, 0.50];
+/// Scaled leg stiffnesses of the Figure 2.13 grid: the report's range 34…226.
+const FIG_2_13_KS: [f64; 5] = [34.0, 68.0, 102.0, 150.0, 226.0];
 /// Slopes of Table 2.1 (rad).
 const TABLE_SLOPES: [f64; 4] = [0.007, 0.009, 0.012, 0.018];
 /// Report's Table 2.1 eigenvalues.
@@ -704,14 +721,53 @@ struct StepDownScan {
     continuous: f64,
 }
 
+/// Largest number of strides of the unperturbed walk that settles a convergence centre.
+const SETTLE_STRIDES: usize = 60;
+/// Stride-to-stride change in (θ, θ̇) below which the unperturbed walk has settled (rad,
+/// rad/s): 1 % of [`CONV_TOL`], so the settled centre is well inside the convergence ball.
+const SETTLE_TOL: f64 = 1e-8;
+
+/// The convergence centre of trials run with [`run_opts`]: the fixed point `z` (found with
+/// [`fp_opts`]) walked unperturbed with the trial options until it settles.
+///
+/// The stride map at rtol = 10⁻¹⁰ has its own fixed point; with compliant legs it lies up to
+/// ≈ 2·10⁻⁵ from the 10⁻¹² one (measured at γ = 0.009, K = 136), far outside [`CONV_TOL`]:
+/// trials measured against the 10⁻¹² point then never "converge" and a robust walker scores 0.
+/// Falls back to `z` if the walk fails or does not settle.
+fn settled_centre(w: &CompliantWalker, z: &[f64]) -> glc::Result<Vec<f64>> {
+    let map = CompliantMap::full(w, run_opts());
+    let mut cur = z.to_vec();
+    for _ in 0..SETTLE_STRIDES {
+        let glc::MapOutcome::Step { z: next, .. } = glc::PoincareMap::apply(&map, &cur, false)?
+        else {
+            return Ok(z.to_vec());
+        };
+        let d = (next[0] - cur[0]).abs().max((next[1] - cur[1]).abs());
+        cur = next;
+        if d <= SETTLE_TOL {
+            return Ok(cur);
+        }
+    }
+    Ok(z.to_vec())
+}
+
 /// Step-down trials from the orbit point `centers[0]` over `heights` (m, increasing); with
 /// `stop_at_first_failure` the scan ends at the first failure (continuous robustness only).
+/// A single centre (period-one cycle) is first settled with the trial options
+/// ([`settled_centre`]).
 fn scan_step_down(
     w: &CompliantWalker,
     centers: &[Vec<f64>],
     heights: &[f64],
     stop_at_first_failure: bool,
 ) -> glc::Result<StepDownScan> {
+    let settled;
+    let centers = if centers.len() == 1 {
+        settled = vec![settled_centre(w, &centers[0])?];
+        &settled[..]
+    } else {
+        centers
+    };
     let coords = SectionCoords { walker: w };
     let start = coords.lift(&centers[0]);
     let mut recovered = Vec::with_capacity(heights.len());
@@ -1408,9 +1464,9 @@ fn fig_2_13(ctx: &Ctx) -> Result<ChapterPart> {
     let e = err(id);
     let mut part = ChapterPart::new();
     let base = report_walker(0.009).map_err(&e)?;
-    let zetas: Vec<f64> = ctx.pick(vec![0.15], vec![0.08, 0.15, 0.3, 0.6]);
-    let ks: Vec<f64> = ctx.pick(vec![180.0], vec![51.0, 102.0, 180.0]);
-    let hs: Vec<f64> = ctx.pick(vec![1e-3], (1..=16).map(|k| 0.5e-3 * k as f64).collect());
+    let zetas: Vec<f64> = ctx.pick(vec![0.15], FIG_2_13_ZETAS.to_vec());
+    let ks: Vec<f64> = ctx.pick(vec![180.0], FIG_2_13_KS.to_vec());
+    let hs: Vec<f64> = ctx.pick(vec![1e-3], (1..=12).map(|k| 0.5e-3 * k as f64).collect());
     let cells: Vec<(f64, f64)> = zetas
         .iter()
         .flat_map(|z| ks.iter().map(move |k| (*z, *k)))
@@ -1443,34 +1499,95 @@ fn fig_2_13(ctx: &Ctx) -> Result<ChapterPart> {
         .iter()
         .filter(|r| r.2.is_finite())
         .max_by(|a, b| a.2.total_cmp(&b.2));
-    let holds = best.is_some_and(|b| (0.13..0.25).contains(&b.0));
-    let what = "0.13 < ζ_st < 0.25 gives the best (\"fair\") robustness; below and above the \
-                stable stiffness range is limited and robustness poorer (chaotic for ζ_st < 0.13)";
-    if ctx.quick {
-        part.claims.push(Claim::skipped(
+    let region = |z: f64| usize::from(z >= 0.13) + usize::from(z > 0.25);
+    // per region: stable K values per ζ, best step-down, whether any cell is non-contiguous
+    let stats = |reg: usize| {
+        let cells: Vec<&(f64, f64, f64, bool)> =
+            res.iter().filter(|r| region(r.0) == reg).collect();
+        let widest = zetas
+            .iter()
+            .filter(|z| region(**z) == reg)
+            .map(|z| {
+                cells
+                    .iter()
+                    .filter(|r| r.0 == *z && r.2.is_finite())
+                    .count()
+            })
+            .max()
+            .unwrap_or(0);
+        let lowest_k = cells
+            .iter()
+            .filter(|r| r.2.is_finite())
+            .map(|r| r.1)
+            .fold(f64::INFINITY, f64::min);
+        let best = cells
+            .iter()
+            .filter(|r| r.2.is_finite())
+            .map(|r| r.2)
+            .fold(0.0, f64::max);
+        let chaotic = cells.iter().any(|r| r.3);
+        (widest, lowest_k, best, chaotic)
+    };
+    let (s1, s2, s3) = (stats(0), stats(1), stats(2));
+    let grid_note = format!(
+        "(ζ_st, K, continuous step-down (m; NaN: no stable period-one gait), non-contiguous) \
+         over the {} × {} grid: {res:?}. Per region (ζ_st < 0.13 | 0.13–0.25 | > 0.25): most \
+         stable K of one ζ {} | {} | {}, lowest stable K {} | {} | {}, best step-down {:.2} | \
+         {:.2} | {:.2} mm, non-contiguous cells {} | {} | {}. Step-down resolution 0.5 mm, γ = \
+         0.009.",
+        zetas.len(),
+        ks.len(),
+        s1.0,
+        s2.0,
+        s3.0,
+        s1.1,
+        s2.1,
+        s3.1,
+        s1.2 * 1e3,
+        s2.2 * 1e3,
+        s3.2 * 1e3,
+        s1.3,
+        s2.3,
+        s3.3
+    );
+    let holds_best = best.is_some_and(|b| region(b.0) == 1);
+    let holds_low = (s1.0 < s2.0 || s1.1 > s2.1) && s1.3;
+    let holds_high = (s3.0 < s2.0 || s3.1 > s2.1) && !s3.3 && s3.2 < s2.2;
+    let claims = [
+        (
             "ch2.compliant_fig_2_13.best_damping_window",
-            2,
-            what,
-            None,
-            "",
-            format!("quick mode: one cell {res:?}"),
-        ));
-    } else {
-        part.claims.push(Claim::qualitative(
-        "ch2.compliant_fig_2_13.best_damping_window",
-        2,
-        "0.13 < ζ_st < 0.25 gives the best (\"fair\") robustness; below and above the stable \
-         stiffness range is limited and robustness poorer (chaotic for ζ_st < 0.13)",
-        holds,
-        best.map(|b| b.0),
-        "",
-        format!(
-            "(ζ_st, K, continuous step-down (m; NaN: no stable period-one gait), non-contiguous) \
-             over the grid: {res:?}; best at ζ_st = {:?}. Step-down resolution 0.5 mm, γ = \
-             0.009. A 4 × 3 grid only (budget): the three regions are sampled, not mapped.",
-            best.map(|b| b.0)
+            "0.13 < ζ_st < 0.25 gives the best (\"fair\") robustness of the (ζ_st, K) plane",
+            holds_best,
+            best.map(|b| b.0),
         ),
-    ));
+        (
+            "ch2.compliant_fig_2_13.low_damping_region",
+            "ζ_st < 0.13: the stable stiffness range is limited (no stable gait at low K) and \
+             robustness is chaotic at high K (non-contiguous recovered step-downs)",
+            holds_low,
+            Some(s1.0 as f64),
+        ),
+        (
+            "ch2.compliant_fig_2_13.high_damping_region",
+            "ζ_st > 0.25: the stable stiffness range is limited, robustness is not chaotic but \
+             poorer than for 0.13 < ζ_st < 0.25",
+            holds_high,
+            Some(s3.0 as f64),
+        ),
+    ];
+    for (cid, what, holds, ours) in claims {
+        part.claims.push(if ctx.quick {
+            Claim::skipped(
+                cid,
+                2,
+                what,
+                None,
+                "",
+                format!("quick mode: one cell {res:?}"),
+            )
+        } else {
+            Claim::qualitative(cid, 2, what, holds, ours, "", grid_note.clone())
+        });
     }
     let z: Vec<Vec<f64>> = ks
         .iter()
@@ -1513,4 +1630,894 @@ fn fig_2_13(ctx: &Ctx) -> Result<ChapterPart> {
     part.snapshots
         .push(Snapshot::new("ch2_compliant_fig_2_13", &rows, 4));
     Ok(part)
+}
+
+// ---------------------------------------------------------------------------------------
+// Beyond the report: leg stiffness scheduled with the slope (§2.2.3 conclusion)
+// ---------------------------------------------------------------------------------------
+
+/// Stance damping ratio of the stiffness-schedule study (the report's §2.2.3 value).
+const SCHEDULE_ZETA: f64 = 0.15;
+/// Grid step of the step-down scans of the schedule study (m), as Figure 2.14 (quick mode:
+/// 1 mm).
+const SCHEDULE_H_STEP: [f64; 2] = [1e-3, 0.25e-3];
+/// Largest step-down scanned (m): above every limit measured on the grids (≤ 4 mm).
+const SCHEDULE_H_MAX: f64 = 6e-3;
+/// Bisections between the last recovered and the first failed grid height: resolution
+/// 0.25 mm / 2³ ≈ 0.03 mm, below 2 % of the ≈ 2-mm limits compared (quick mode: none).
+const SCHEDULE_BISECTIONS: [usize; 2] = [0, 3];
+/// Design slope of the compliant-leg walker (report §2.2.3, rad): the reference of the loss.
+const SCHEDULE_REF_SLOPE: f64 = 0.009;
+/// "Maintained" robustness: at no slope of the range is the step-down limit below 80 % of
+/// its value at the design slope (the report gives no number; 20 % is about the loss of the
+/// rigid walker from γ = 0.009 to 0.005, Figure 2.9).
+const MAINTAINED_FRACTION: f64 = 0.8;
+
+/// Continuous step-down limit (m) of the cycle `z` of `w`: heights `SCHEDULE_H_STEP`,
+/// 2·`SCHEDULE_H_STEP`, … up to the first failure, then `SCHEDULE_BISECTIONS` bisections
+/// between the last recovered and the first failed height (assumes recovery is contiguous
+/// in between, the report's "continuously can handle the step-down up to a maximum value").
+fn continuous_step_down(w: &CompliantWalker, z: &[f64], quick: bool) -> glc::Result<f64> {
+    let q = usize::from(!quick);
+    let (h_step, bisections) = (SCHEDULE_H_STEP[q], SCHEDULE_BISECTIONS[q]);
+    let centre = vec![settled_centre(w, z)?];
+    let start = SectionCoords { walker: w }.lift(&centre[0]);
+    let ok = |h: f64| -> glc::Result<bool> {
+        Ok(converges(w, &start, h, &centre, MAX_STEPS, CONV_TOL, &run_opts())?.converged)
+    };
+    let mut lo = 0.0;
+    let mut hi = None;
+    let n = (SCHEDULE_H_MAX / h_step).round() as usize;
+    for i in 1..=n {
+        let h = h_step * i as f64;
+        if ok(h)? {
+            lo = h;
+        } else {
+            hi = Some(h);
+            break;
+        }
+    }
+    if let Some(mut hi) = hi {
+        for _ in 0..bisections {
+            let mid = 0.5 * (lo + hi);
+            if ok(mid)? {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+    }
+    Ok(lo)
+}
+
+/// One cell of the schedule study: the walker on slope `gamma` with legs of scaled
+/// stiffness `k` (`None`: rigid legs).
+#[derive(Debug, Clone, Copy, serde::Serialize)]
+struct ScheduleCell {
+    gamma: f64,
+    /// Scaled leg stiffness (NaN: rigid legs).
+    k: f64,
+    /// Whether a stable period-one cycle was found.
+    stable: bool,
+    speed: f64,
+    /// Continuous step-down limit (m; 0 without a stable cycle).
+    robustness: f64,
+}
+
+fn schedule_cell(gamma: f64, k: Option<f64>, quick: bool) -> glc::Result<ScheduleCell> {
+    let mut p = report_walker(gamma)?;
+    if let Some(k) = k {
+        p = p.with_compliant_legs(k, SCHEDULE_ZETA)?;
+    }
+    let transient = if k.is_some() { 30 } else { 10 };
+    let mut cell = ScheduleCell {
+        gamma,
+        k: k.unwrap_or(f64::NAN),
+        stable: false,
+        speed: f64::NAN,
+        robustness: 0.0,
+    };
+    match cycle_of(p, transient) {
+        Ok((w, c)) if c.fixed_point.is_stable() => {
+            cell.stable = true;
+            cell.speed = c.stride.speed();
+            cell.robustness = continuous_step_down(&w, &c.fixed_point.z, quick)?;
+        }
+        Ok(_) | Err(glc::Error::TrajectoryFailed { .. } | glc::Error::NoConvergence { .. }) => {}
+        Err(x) => return Err(x),
+    }
+    Ok(cell)
+}
+
+/// Least-squares line `K = a + b γ` through `(γ, K)` points; `(a, b)`.
+fn fit_line(pts: &[(f64, f64)]) -> (f64, f64) {
+    let n = pts.len() as f64;
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / n,
+        pts.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let b = if sxx > 0.0 { sxy / sxx } else { 0.0 };
+    (my - b * mx, b)
+}
+
+/// Spread of robustness over slopes: `1 − min/max` (0: constant; 1: fails somewhere).
+fn spread(r: &[f64]) -> f64 {
+    let max = r.iter().copied().fold(0.0, f64::max);
+    let min = r.iter().copied().fold(f64::INFINITY, f64::min);
+    if max > 0.0 { 1.0 - min / max } else { 1.0 }
+}
+
+/// Re-express a stride start on slope `gamma_old` for slope `gamma_new`: the ground turns by
+/// `Δ = γ_new − γ_old` under the stance foot. The physical state is unchanged: positions are
+/// rotated about the stance arc centre F₀ and shifted so that F₀ keeps its height r − z above
+/// the new stance ground (its penetration is unchanged), velocities are rotated, leg angles
+/// grow by Δ (angles are measured from the slope normal), rates, lengths and anchors are
+/// unchanged. The trailing foot keeps its penetration of the old ground, which is modelled as
+/// level at that height in the new frame (error O(Δ r) ≈ 0.2 mm·rad over the foot).
+///
+/// ```text
+/// R(Δ) (a, b) = (a cos Δ − b sin Δ, a sin Δ + b cos Δ),   u(α + Δ) = R(Δ) u(α)
+/// ```
+fn change_slope(
+    w_old: &CompliantWalker,
+    start: &StrideStart,
+    gamma_new: f64,
+) -> glc::Result<StrideStart> {
+    use glc::compliant::{ContactSetup, NQ};
+    let p = w_old.params();
+    let d = gamma_new - p.slope_rad;
+    let (sd, cd) = d.sin_cos();
+    let rot = |a: f64, b: f64| (a * cd - b * sd, a * sd + b * cd);
+    let setup = ContactSetup {
+        ground: [0.0, start.trail_ground],
+        enabled: [true, true],
+    };
+    let f0 = w_old.foot(&start.x, 0, &setup);
+    let z1 = w_old.foot(&start.x, 1, &setup).penetration;
+    let mut x = start.x.clone();
+    let (hx, hy) = rot(x[0] - f0.centre[0], x[1] - f0.centre[1]);
+    x[0] = hx;
+    x[1] = hy + p.foot_radius - f0.penetration;
+    let (vx, vy) = rot(x[NQ], x[NQ + 1]);
+    x[NQ] = vx;
+    x[NQ + 1] = vy;
+    x[2] += d;
+    x[3] += d;
+    let w_new = CompliantWalker::new(p.with_slope(gamma_new)?);
+    let probe = StrideStart {
+        x: x.clone(),
+        trail_ground: 0.0,
+        next_ground: 0.0,
+    };
+    // trailing-foot ground: the level at which its penetration is unchanged
+    let f1 = w_new.foot(&probe.x, 1, &ContactSetup::BOTH);
+    Ok(StrideStart {
+        x,
+        trail_ground: z1 - f1.penetration,
+        next_ground: 0.0,
+    })
+}
+
+/// One segment of a walk over changing slopes: walker, and the strides walked on it.
+#[derive(Debug, Clone, serde::Serialize)]
+struct Segment {
+    gamma: f64,
+    k: f64,
+    /// Strides until within [`CONV_TOL`] of the segment's cycle (None: not converged).
+    strides_to_converge: Option<usize>,
+    /// Failure (stride index within the segment) if the walker fell or scuffed.
+    failed_at: Option<usize>,
+}
+
+/// Walk over slopes `plan = [(γ, K)]`: starts on the settled cycle of the first entry; at each
+/// change the slope and the leg stiffness switch at a section (leg swap) and the walker walks
+/// until it is within [`CONV_TOL`] of the new cycle (≤ [`MAX_STEPS`] strides). Returns the
+/// segments and `(stride index, γ, θ at the section, speed)` per stride.
+#[allow(clippy::type_complexity)]
+fn walk_plan(plan: &[(f64, f64)]) -> glc::Result<(Vec<Segment>, Vec<(f64, f64, f64, f64)>)> {
+    let mut segs = Vec::new();
+    let mut trace = Vec::new();
+    let mut cur: Option<(CompliantWalker, StrideStart)> = None;
+    let mut n = 0usize;
+    let mut cache: Vec<((f64, f64), CompliantWalker, Vec<f64>)> = Vec::new();
+    for &(gamma, k) in plan {
+        let (w, centre) = match cache.iter().find(|c| c.0 == (gamma, k)) {
+            Some(c) => (c.1, c.2.clone()),
+            None => {
+                let p = report_walker(gamma)?.with_compliant_legs(k, SCHEDULE_ZETA)?;
+                let (w, c) = cycle_of(p, 30)?;
+                let centre = settled_centre(&w, &c.fixed_point.z)?;
+                cache.push(((gamma, k), w, centre.clone()));
+                (w, centre)
+            }
+        };
+        let coords = SectionCoords { walker: &w };
+        let mut start = match &cur {
+            None => coords.lift(&centre),
+            Some((w_old, s)) => change_slope(w_old, s, gamma)?,
+        };
+        let mut seg = Segment {
+            gamma,
+            k,
+            strides_to_converge: None,
+            failed_at: None,
+        };
+        for i in 0..MAX_STEPS {
+            match w.stride(&start, &run_opts())? {
+                CompliantOutcome::Failed { .. } => {
+                    seg.failed_at = Some(i);
+                    break;
+                }
+                CompliantOutcome::Step(s) => {
+                    start = s.next.clone();
+                    let z = coords.project(&start.x);
+                    n += 1;
+                    trace.push((n as f64, gamma, z[0], s.speed()));
+                    if (z[0] - centre[0]).abs().max((z[1] - centre[1]).abs()) <= CONV_TOL {
+                        seg.strides_to_converge = Some(i + 1);
+                        break;
+                    }
+                }
+            }
+        }
+        let failed = seg.failed_at.is_some();
+        segs.push(seg);
+        if failed {
+            break;
+        }
+        cur = Some((w, start));
+    }
+    Ok((segs, trace))
+}
+
+fn stiffness_schedule(ctx: &Ctx) -> Result<ChapterPart> {
+    let id = "ch2.compliant_stiffness_schedule";
+    let e = err(id);
+    let mut part = ChapterPart::new();
+    let slopes: Vec<f64> = ctx.pick(vec![0.009, 0.011], vec![0.005, 0.007, 0.009, 0.011, 0.013]);
+    let mids: Vec<f64> = ctx.pick(vec![], vec![0.006, 0.008, 0.010, 0.012]);
+    let ks: Vec<f64> = ctx.pick(vec![226.0], vec![68.0, 102.0, 150.0, 226.0]);
+    // phase 1: the (γ, K) grid and the rigid-leg reference
+    let jobs: Vec<(f64, Option<f64>)> = slopes
+        .iter()
+        .flat_map(|g| {
+            ks.iter()
+                .map(move |k| (*g, Some(*k)))
+                .chain(ctx.pick(None, Some((*g, None))))
+        })
+        .collect();
+    let pr = ctx.progress("stiffness schedule grid", jobs.len() as u64);
+    let grid: Vec<glc::Result<ScheduleCell>> = jobs
+        .par_iter()
+        .map(|&(g, k)| {
+            let c = schedule_cell(g, k, ctx.quick);
+            pr.inc();
+            c
+        })
+        .collect();
+    let grid: Vec<ScheduleCell> = grid.into_iter().collect::<glc::Result<_>>().map_err(&e)?;
+    let at = |g: f64, k: f64| {
+        grid.iter()
+            .find(|c| (c.gamma - g).abs() < 1e-12 && c.k == k)
+            .expect("grid cell")
+    };
+    let rigid: Vec<&ScheduleCell> = grid.iter().filter(|c| c.k.is_nan()).collect();
+    // the rule: per-slope argmax of robustness over the K grid (ties: the smaller K) ...
+    let argmax: Vec<(f64, f64)> = slopes
+        .iter()
+        .map(|&g| {
+            let best = ks
+                .iter()
+                .map(|&k| at(g, k))
+                .fold(None::<&ScheduleCell>, |b, c| match b {
+                    Some(b) if b.robustness >= c.robustness => Some(b),
+                    _ => Some(c),
+                })
+                .expect("non-empty K grid");
+            (g, best.k)
+        })
+        .collect();
+    // ... then a least-squares line K(γ) = a + b γ, clamped to the grid's K range
+    let (a, b) = fit_line(&argmax);
+    let (k_lo, k_hi) = (ks[0], ks[ks.len() - 1]);
+    let schedule = |g: f64| (a + b * g).clamp(k_lo, k_hi);
+    // the best fixed K: largest worst-case robustness over the fit slopes
+    let worst = |k: f64| {
+        slopes
+            .iter()
+            .map(|&g| at(g, k).robustness)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let k_fixed = ks
+        .iter()
+        .copied()
+        .fold(None::<f64>, |b, k| match b {
+            Some(b) if worst(b) >= worst(k) => Some(b),
+            _ => Some(k),
+        })
+        .expect("non-empty K grid");
+    // phase 2: the schedule at every slope (fit and mid slopes), fixed K at the mid slopes
+    let eval: Vec<f64> = {
+        let mut v: Vec<f64> = slopes.iter().chain(&mids).copied().collect();
+        v.sort_by(f64::total_cmp);
+        v
+    };
+    let jobs2: Vec<(f64, f64)> = eval
+        .iter()
+        .map(|&g| (g, schedule(g)))
+        .chain(mids.iter().map(|&g| (g, k_fixed)))
+        .collect();
+    let plan_sched: Vec<(f64, f64)> = ctx
+        .pick(
+            vec![0.009, 0.011],
+            vec![0.009, 0.007, 0.005, 0.007, 0.009, 0.011, 0.013],
+        )
+        .into_iter()
+        .map(|g| (g, schedule(g)))
+        .collect();
+    let plan_fixed: Vec<(f64, f64)> = plan_sched.iter().map(|(g, _)| (*g, k_fixed)).collect();
+    let pr = ctx.progress("stiffness schedule evaluation", jobs2.len() as u64 + 2);
+    let cells2: Vec<glc::Result<ScheduleCell>> = jobs2
+        .par_iter()
+        .map(|&(g, k)| {
+            // a scheduled K on the grid (clamped ends, quick mode) reuses the grid cell
+            let on_grid = grid
+                .iter()
+                .find(|c| (c.gamma - g).abs() < 1e-12 && c.k == k);
+            let c = match on_grid {
+                Some(c) => Ok(*c),
+                None => schedule_cell(g, Some(k), ctx.quick),
+            };
+            pr.inc();
+            c
+        })
+        .collect();
+    let cells2: Vec<ScheduleCell> = cells2.into_iter().collect::<glc::Result<_>>().map_err(&e)?;
+    let plans: Vec<&Vec<(f64, f64)>> = if plan_fixed == plan_sched {
+        vec![&plan_sched]
+    } else {
+        vec![&plan_sched, &plan_fixed]
+    };
+    let walks: Vec<glc::Result<_>> = plans
+        .par_iter()
+        .map(|plan| {
+            let r = walk_plan(plan);
+            pr.inc();
+            r
+        })
+        .collect();
+    let mut walks = walks.into_iter();
+    let (segs_s, trace_s) = walks.next().expect("two walks").map_err(&e)?;
+    let (segs_f, trace_f) = match walks.next() {
+        Some(w) => w.map_err(&e)?,
+        None => (segs_s.clone(), trace_s.clone()),
+    };
+    let sched_cells: Vec<&ScheduleCell> = cells2[..eval.len()].iter().collect();
+    let fixed_cells: Vec<&ScheduleCell> = eval
+        .iter()
+        .map(|&g| {
+            if slopes.iter().any(|s| (s - g).abs() < 1e-12) {
+                at(g, k_fixed)
+            } else {
+                cells2[eval.len()..]
+                    .iter()
+                    .find(|c| (c.gamma - g).abs() < 1e-12)
+                    .expect("mid slope")
+            }
+        })
+        .collect();
+    let r_s: Vec<f64> = sched_cells.iter().map(|c| c.robustness).collect();
+    let r_f: Vec<f64> = fixed_cells.iter().map(|c| c.robustness).collect();
+    // loss: the worst slope's limit against the design slope's (positive: robustness lost)
+    let i_ref = eval
+        .iter()
+        .position(|g| (g - SCHEDULE_REF_SLOPE).abs() < 1e-12)
+        .expect("design slope evaluated");
+    let loss = |r: &[f64]| {
+        let min = r.iter().copied().fold(f64::INFINITY, f64::min);
+        if r[i_ref] > 0.0 {
+            1.0 - min / r[i_ref]
+        } else {
+            1.0
+        }
+    };
+    let (x_s, y_f) = (loss(&r_s), loss(&r_f));
+    let worst = |r: &[f64]| r.iter().copied().fold(f64::INFINITY, f64::min);
+    let mm = |v: &[f64]| {
+        v.iter()
+            .map(|h| format!("{:.2}", h * 1e3))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let r_rigid: Vec<f64> = rigid.iter().map(|c| c.robustness).collect();
+    let rule_note = format!(
+        "Rule: per slope the K of the grid {ks:?} with the largest continuous step-down limit \
+         (ζ_st = {SCHEDULE_ZETA}; argmax K per slope {slopes:?}: {:?}), then the least-squares \
+         line K(γ) = {a:.1} + {b:.0} γ clamped to [{k_lo}, {k_hi}], evaluated off-grid at the \
+         fit slopes and at the mid slopes {mids:?} (not used in the fit). Best fixed K = \
+         {k_fixed} (largest worst-case limit over the fit slopes). Slopes {eval:?}: scheduled \
+         K = [{}], limits {} mm (scheduled) vs {} mm (fixed K = {k_fixed}); rigid legs at the \
+         fit slopes: {} mm. Spread 1 − min/max over the slopes: {:.3} (scheduled), {:.3} \
+         (fixed). Step-down: {} mm grid to the first failure, then {} bisections.",
+        argmax.iter().map(|p| p.1).collect::<Vec<_>>(),
+        eval.iter()
+            .map(|g| format!("{:.1}", schedule(*g)))
+            .collect::<Vec<_>>()
+            .join(", "),
+        mm(&r_s),
+        mm(&r_f),
+        mm(&r_rigid),
+        spread(&r_s),
+        spread(&r_f),
+        SCHEDULE_H_STEP[usize::from(!ctx.quick)] * 1e3,
+        SCHEDULE_BISECTIONS[usize::from(!ctx.quick)],
+    );
+    let maintained = x_s <= 1.0 - MAINTAINED_FRACTION;
+    let claim = |cid: &str, what: &str, holds: bool, ours: f64, note: String| {
+        if ctx.quick {
+            Claim::skipped(
+                cid,
+                2,
+                what,
+                None,
+                "",
+                format!("quick mode (one K, two slopes): {note}"),
+            )
+        } else {
+            Claim::qualitative(cid, 2, what, holds, Some(ours), "", note)
+        }
+    };
+    part.claims.push(claim(
+        "ch2.compliant_stiffness_schedule.robustness_maintained",
+        "Beyond the report (§2.2.3: \"if the compliance is variable, robustness can be \
+         maintained over different slope angles\"): with a stiffness schedule K(γ) the \
+         step-down limit stays at or above 80 % of its value at the design slope γ = 0.009 \
+         over γ = 0.005…0.013",
+        maintained,
+        x_s,
+        format!(
+            "ours = loss 1 − min_γ h(γ)/h(0.009) of the schedule = {x_s:.3} (best fixed K = \
+             {k_fixed}: {y_f:.3}). {rule_note}"
+        ),
+    ));
+    part.claims.push(claim(
+        "ch2.compliant_stiffness_schedule.better_than_fixed",
+        "Beyond the report: the scheduled K loses less robustness over the slope range than \
+         the best fixed K, and its worst-case step-down limit is not smaller",
+        x_s < y_f && worst(&r_s) >= worst(&r_f),
+        y_f - x_s,
+        format!(
+            "Loss against γ = 0.009: schedule {x_s:.3}, best fixed K {y_f:.3} (ours = the \
+             difference); worst limit over the slopes {:.2} mm (schedule) vs {:.2} mm (fixed). \
+             {rule_note}",
+            worst(&r_s) * 1e3,
+            worst(&r_f) * 1e3,
+        ),
+    ));
+    let seg_note = |segs: &[Segment]| {
+        segs.iter()
+            .map(|s| {
+                format!(
+                    "γ = {} (K = {:.1}): {}",
+                    s.gamma,
+                    s.k,
+                    match (s.strides_to_converge, s.failed_at) {
+                        (Some(n), _) => format!("converged in {n} strides"),
+                        (None, Some(i)) => format!("failed at stride {i}"),
+                        (None, None) => format!("not within {CONV_TOL} in {MAX_STEPS} strides"),
+                    }
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("; ")
+    };
+    let all_conv = |segs: &[Segment], n: usize| {
+        segs.len() == n && segs.iter().all(|s| s.strides_to_converge.is_some())
+    };
+    part.claims.push(Claim::qualitative(
+        "ch2.compliant_stiffness_schedule.switching_keeps_walking",
+        2,
+        "Beyond the report: a walker whose leg stiffness is switched by the schedule when the \
+         slope changes mid-walk (at a leg swap) keeps walking and converges to each new cycle",
+        all_conv(&segs_s, plan_sched.len()),
+        segs_s
+            .iter()
+            .filter_map(|s| s.strides_to_converge)
+            .max()
+            .map(|n| n as f64),
+        "strides",
+        format!(
+            "Scheduled: {}. Same slope changes with the fixed K = {k_fixed}: {}. The slope \
+             turns under the stance foot at a section (the state is re-expressed in the new \
+             slope frame, the trailing foot keeps its penetration of the old ground); the leg \
+             springs keep their length and rate, their stiffness and damper jump. ours = the \
+             largest number of strides to converge (within {CONV_TOL} of the new cycle).",
+            seg_note(&segs_s),
+            seg_note(&segs_f)
+        ),
+    ));
+    // figure
+    let mut p1 = Plot::new(
+        "Robustness over the slope (ζ_st = 0.15)",
+        "γ (rad)",
+        "step-down (mm)",
+    );
+    for &k in &ks {
+        p1 = p1.dashed(
+            &format!("fixed K = {k}"),
+            slopes
+                .iter()
+                .map(|&g| (g, at(g, k).robustness * 1e3))
+                .collect(),
+        );
+    }
+    let p1 = p1
+        .line(
+            &format!("best fixed K = {k_fixed}"),
+            eval.iter().zip(&r_f).map(|(g, r)| (*g, r * 1e3)).collect(),
+        )
+        .line(
+            "scheduled K(γ)",
+            eval.iter().zip(&r_s).map(|(g, r)| (*g, r * 1e3)).collect(),
+        )
+        .scatter(
+            "rigid legs",
+            rigid
+                .iter()
+                .map(|c| (c.gamma, c.robustness * 1e3))
+                .collect(),
+        )
+        .render();
+    let p2 = Plot::new("The stiffness schedule", "γ (rad)", "K")
+        .scatter("per-slope argmax", argmax.clone())
+        .line(
+            "K(γ) = a + b γ",
+            eval.iter().map(|&g| (g, schedule(g))).collect(),
+        )
+        .hline(k_fixed, "best fixed K")
+        .render();
+    let p3 = Plot::new(
+        "Walk over slope changes",
+        "stride",
+        "θ at the section (rad)",
+    )
+    .line("scheduled K", trace_s.iter().map(|t| (t.0, t.2)).collect())
+    .dashed(
+        &format!("fixed K = {k_fixed}"),
+        trace_f.iter().map(|t| (t.0, t.2)).collect(),
+    )
+    .render();
+    part.figures.push(Figure::new(
+        "compliant_stiffness_schedule",
+        None,
+        "Beyond the report: leg stiffness as a control input. Left: continuous step-down limit \
+         over the slope for fixed leg stiffnesses (dashed), the best fixed K, the schedule K(γ) \
+         and rigid legs. Middle: the schedule (per-slope argmax over the K grid and its \
+         least-squares line). Right: θ at the section over a walk whose slope changes \
+         (0.009 → 0.007 → 0.005 → 0.007 → 0.009 → 0.011 → 0.013 rad in the full run) with the \
+         scheduled and the fixed K.",
+        panel(&[p1, p2, p3], 3),
+    ));
+    let rows: Vec<Vec<f64>> = grid
+        .iter()
+        .chain(&cells2)
+        .map(|c| {
+            vec![
+                c.gamma,
+                c.k,
+                f64::from(u8::from(c.stable)),
+                c.speed,
+                c.robustness,
+            ]
+        })
+        .collect();
+    part.tables.push(DataTable::new(
+        "compliant_stiffness_schedule",
+        &[
+            "gamma",
+            "K_scaled_nan_rigid",
+            "stable",
+            "speed_m_per_s",
+            "step_down_m",
+        ],
+        rows,
+    ));
+    #[derive(serde::Serialize)]
+    struct Snap<'a> {
+        argmax: Vec<(f64, f64)>,
+        fit: (f64, f64),
+        k_fixed: f64,
+        scheduled: Vec<f64>,
+        fixed: Vec<f64>,
+        rigid: Vec<f64>,
+        walk_scheduled: &'a [Segment],
+        walk_fixed: &'a [Segment],
+    }
+    part.snapshots.push(Snapshot::new(
+        "ch2_compliant_stiffness_schedule",
+        &Snap {
+            argmax,
+            fit: (a, b),
+            k_fixed,
+            scheduled: r_s,
+            fixed: r_f,
+            rigid: r_rigid,
+            walk_scheduled: &segs_s,
+            walk_fixed: &segs_f,
+        },
+        4,
+    ));
+    Ok(part)
+}
+
+// ---------------------------------------------------------------------------------------
+// Table 2.1: which chart or model gives the report's eigenvalues?
+// ---------------------------------------------------------------------------------------
+
+/// Agreement with a Table 2.1 pair that confirms a hypothesis (fixed before the run): the
+/// dominant eigenvalue within 0.01 and the second within 0.005 at every slope. Looser than the
+/// printed 4 decimals because 20-sim's model details (BDF, event handling) are not ours.
+const HYPOTHESIS_TOL: [f64; 2] = [0.01, 0.005];
+
+/// The rigid-contact compass walker's stride map on `[θ, θ̇]` with `φ̇` at the section set to
+/// `phid` (the report: "the legs cannot move relatively to each other, φ̇ ≈ 0").
+struct RigidPhiFixed<'a> {
+    map: StrideMap<&'a CompassWalker>,
+    phid: f64,
+}
+
+impl glc::PoincareMap for RigidPhiFixed<'_> {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn apply(&self, z: &[f64], jacobian: bool) -> glc::Result<glc::MapOutcome> {
+        Ok(match self.map.apply(&[z[0], z[1], self.phid], false)? {
+            glc::MapOutcome::Step { z: o, duration, .. } => glc::MapOutcome::Step {
+                z: o[..2].to_vec(),
+                duration,
+                jacobian: if jacobian {
+                    Some(self.jacobian_fd(z, glc::FD_STEP)?)
+                } else {
+                    None
+                },
+            },
+            f @ glc::MapOutcome::Failed { .. } => f,
+        })
+    }
+}
+
+/// The two eigenvalues (by modulus) of a 2-D map's fixed point near `z0`, or None if the
+/// walker falls or Newton fails.
+fn fixed_point_eigs(map: &impl glc::PoincareMap, z0: &[f64]) -> glc::Result<Option<[f64; 4]>> {
+    let o = FixedPointOptions {
+        tol: FP_TOL,
+        jacobian: glc::JacobianMethod::FiniteDifference,
+        max_newton: 12,
+        ..FixedPointOptions::default()
+    };
+    match find_fixed_point(map, z0, &o) {
+        Ok(fp) => Ok(Some(eig_pair(&fp.jacobian))),
+        Err(glc::Error::TrajectoryFailed { .. } | glc::Error::NoConvergence { .. }) => Ok(None),
+        Err(x) => Err(x),
+    }
+}
+
+/// `[Re λ₁, Im λ₁, Re λ₂, Im λ₂]` of the two largest eigenvalues of `m`.
+fn eig_pair(m: &nalgebra::DMatrix<f64>) -> [f64; 4] {
+    let v = glc::sorted_eigenvalues(m);
+    [v[0].re, v[0].im, v[1].re, v[1].im]
+}
+
+fn table_2_1_hypotheses(ctx: &Ctx) -> Result<ChapterPart> {
+    let id = "ch2.compliant_table_2_1_hypotheses";
+    let e = err(id);
+    let mut part = ChapterPart::new();
+    let slopes: Vec<f64> = ctx.pick(vec![0.012], TABLE_SLOPES.to_vec());
+    let scale = nalgebra::DMatrix::from_row_slice(2, 2, &[0.4, 0.0, 0.0, 0.8]);
+    type Row = Vec<Option<[f64; 4]>>;
+    let pr = ctx.progress("Table 2.1 hypotheses", slopes.len() as u64);
+    let per_slope: Vec<glc::Result<Row>> = slopes
+        .par_iter()
+        .map(|&g| {
+            let rw = CompassWalker::report_d5_1(g)?;
+            let rigid = rigid_fixed_point(g)?;
+            let rblock = rigid.jacobian.view((0, 0), (2, 2)).into_owned();
+            let phi0 = RigidPhiFixed {
+                map: StrideMap::new(&rw, StrideOptions::default()),
+                phid: 0.0,
+            };
+            let (w, c) = cycle_of(report_walker(g)?, 10)?;
+            let zf = &c.fixed_point.z;
+            let reduced = |base: Vec<f64>| -> glc::Result<Option<[f64; 4]>> {
+                let m = CompliantMap::reduced(&w, fp_opts(), base);
+                fixed_point_eigs(&m, &zf[..2])
+            };
+            let rest = seed_from_rigid(&w, &zf[..3]);
+            let mut rest0 = rest.clone();
+            rest0[2] = 0.0;
+            let mut frozen0 = zf.clone();
+            frozen0[2] = 0.0;
+            let mut row: Row = vec![
+                Some(eig_pair(&rigid.jacobian)),
+                Some(eig_pair(&c.fixed_point.jacobian)),
+                Some(eig_pair(&rblock)),
+                fixed_point_eigs(&phi0, &rigid.z[..2])?,
+                Some(eig_pair(&c.reduced_jacobian)),
+                reduced(frozen0)?,
+                reduced(rest)?,
+                reduced(rest0)?,
+                Some(eig_pair(&(&c.reduced_jacobian * &scale))),
+                Some(eig_pair(&(&rblock * &scale))),
+                {
+                    let j2 = &c.fixed_point.jacobian * &c.fixed_point.jacobian;
+                    Some(eig_pair(&j2))
+                },
+            ];
+            // other grounds (full run only): stiffer ground (λ/K fixed), doubled damping
+            for (k, lam) in ctx.pick(vec![], vec![(1e7, 5.2e8), (1e6, 1.04e8)]) {
+                let p = report_walker(g)?.with_contact(HuntCrossley::new(k, lam, 1.0)?)?;
+                row.push(match cycle_of(p, 10) {
+                    Ok((_, c)) => Some(eig_pair(&c.fixed_point.jacobian)),
+                    Err(glc::Error::TrajectoryFailed { .. } | glc::Error::NoConvergence { .. }) => {
+                        None
+                    }
+                    Err(x) => return Err(x),
+                });
+            }
+            pr.inc();
+            Ok(row)
+        })
+        .collect();
+    let per_slope: Vec<Row> = per_slope
+        .into_iter()
+        .collect::<glc::Result<_>>()
+        .map_err(&e)?;
+    let names: Vec<(&str, &str)> = vec![
+        (
+            "rigid_full",
+            "rigid-contact compass walker's 3-D section map [θ, θ̇, φ̇] (its two largest \
+             multipliers)",
+        ),
+        (
+            "compliant_full",
+            "full compliant-ground section map (8-D; its two largest multipliers, our Table 2.1 \
+             values)",
+        ),
+        (
+            "rigid_block",
+            "rigid contact, 2 × 2 block on [θ, θ̇] of the 3-D map (φ̇ frozen at its fixed-point value)",
+        ),
+        (
+            "rigid_phi_dot_zero",
+            "rigid contact, 2-D map on [θ, θ̇] with φ̇ = 0 at every section (the report's φ̇ ≈ 0)",
+        ),
+        (
+            "frozen_block",
+            "compliant ground, 2 × 2 block of the full section map (contact state and φ̇ frozen)",
+        ),
+        (
+            "frozen_phi_dot_zero",
+            "compliant ground, 2-D map on [θ, θ̇], contact state frozen at the cycle's, φ̇ = 0",
+        ),
+        (
+            "rest_contact",
+            "compliant ground, 2-D map on [θ, θ̇], stance contact at rest at the half-weight \
+             penetration (ż = v_s = 0), φ̇ at the cycle's",
+        ),
+        (
+            "rest_contact_phi_dot_zero",
+            "compliant ground, 2-D map on [θ, θ̇], contact at rest, φ̇ = 0",
+        ),
+        (
+            "scaled_frozen_block",
+            "the frozen block with inputs scaled by (0.4, 0.8) and outputs not (J·D, not a \
+             similarity)",
+        ),
+        (
+            "scaled_rigid_block",
+            "the rigid-contact block with inputs scaled by (0.4, 0.8) (J·D)",
+        ),
+        (
+            "two_step_full",
+            "two strides: eigenvalues of J² of the full compliant section map",
+        ),
+        (
+            "ground_k_1e7",
+            "full compliant map with a 10× stiffer ground (K = 1e7 N/m, λ = 5.2e8 N·s/m²)",
+        ),
+        (
+            "ground_damping_2x",
+            "full compliant map with doubled ground damping (λ = 1.04e8 N·s/m²)",
+        ),
+    ];
+    let n_h = per_slope[0].len();
+    let mut rows = Vec::new();
+    let mut snap = Vec::new();
+    for (h, (name, what)) in names.iter().enumerate().take(n_h) {
+        let mut dev = [0.0_f64; 2];
+        let mut cells = Vec::new();
+        for (g, row) in slopes.iter().zip(&per_slope) {
+            let k = TABLE_SLOPES
+                .iter()
+                .position(|s| s == g)
+                .expect("table slope");
+            match row[h] {
+                Some(v) => {
+                    dev[0] = dev[0].max((v[0] - TABLE_EIGS[k][0]).abs().max(v[1].abs()));
+                    dev[1] = dev[1].max((v[2] - TABLE_EIGS[k][1]).abs().max(v[3].abs()));
+                    cells.push(format!(
+                        "γ = {g}: {}",
+                        [v[0], v[1], v[2], v[3]]
+                            .chunks(2)
+                            .map(|z| if z[1].abs() > 1e-9 {
+                                format!("{:.4}{:+.4}i", z[0], z[1])
+                            } else {
+                                format!("{:.4}", z[0])
+                            })
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ));
+                    rows.push(vec![h as f64, *g, v[0], v[1], v[2], v[3]]);
+                }
+                None => {
+                    dev = [f64::INFINITY; 2];
+                    cells.push(format!("γ = {g}: no fixed point (falls or Newton fails)"));
+                    rows.push(vec![h as f64, *g, f64::NAN, f64::NAN, f64::NAN, f64::NAN]);
+                }
+            }
+        }
+        let confirmed = dev[0] <= HYPOTHESIS_TOL[0] && dev[1] <= HYPOTHESIS_TOL[1];
+        snap.push((name.to_string(), row_snap(&per_slope, h)));
+        part.claims.push(Claim::qualitative(
+            format!("ch2.compliant_table_2_1_hypotheses.{name}"),
+            2,
+            format!("Hypothesis: Table 2.1 lists the eigenvalues of the {what}"),
+            confirmed && !ctx.quick,
+            Some(dev[0].max(dev[1])),
+            "",
+            format!(
+                "{}; report {:?}. Largest deviation over the slopes (ours; imaginary parts \
+                 count): λ₁ {:.4}, λ₂ {:.4}; confirmed only if ≤ {} and ≤ {} at every slope \
+                 (fixed before the run). {}",
+                cells.join("; "),
+                slopes
+                    .iter()
+                    .map(|g| TABLE_EIGS[TABLE_SLOPES.iter().position(|s| s == g).expect("slope")])
+                    .collect::<Vec<_>>(),
+                dev[0],
+                dev[1],
+                HYPOTHESIS_TOL[0],
+                HYPOTHESIS_TOL[1],
+                if ctx.quick {
+                    "Quick mode: one slope, not evaluated."
+                } else {
+                    ""
+                }
+            ),
+        ));
+    }
+    part.tables.push(DataTable::new(
+        "compliant_table_2_1_hypotheses",
+        &[
+            "hypothesis",
+            "gamma",
+            "eig1_re",
+            "eig1_im",
+            "eig2_re",
+            "eig2_im",
+        ],
+        rows,
+    ));
+    part.snapshots.push(Snapshot::new(
+        "ch2_compliant_table_2_1_hypotheses",
+        &snap,
+        4,
+    ));
+    Ok(part)
+}
+
+fn row_snap(per_slope: &[Vec<Option<[f64; 4]>>], h: usize) -> Vec<Option<[f64; 4]>> {
+    per_slope.iter().map(|r| r[h]).collect()
 }
