@@ -132,7 +132,7 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 ///
 /// # Errors
 /// [`Error::NonFinite`] if `value` is NaN or infinite.
-pub fn ensure_finite(name: &'static str, value: f64) -> Result<f64> {
+pub(crate) fn ensure_finite(name: &'static str, value: f64) -> Result<f64> {
     if value.is_finite() {
         Ok(value)
     } else {
@@ -144,7 +144,7 @@ pub fn ensure_finite(name: &'static str, value: f64) -> Result<f64> {
 ///
 /// # Errors
 /// [`Error::NonFinite`] or [`Error::NonPositive`].
-pub fn ensure_positive(name: &'static str, value: f64) -> Result<f64> {
+pub(crate) fn ensure_positive(name: &'static str, value: f64) -> Result<f64> {
     ensure_finite(name, value)?;
     if value > 0.0 {
         Ok(value)
@@ -165,7 +165,7 @@ pub(crate) fn ensure_finite_derived(name: &'static str, values: &[f64]) -> Resul
 ///
 /// # Errors
 /// [`Error::NonFinite`] or [`Error::Negative`].
-pub fn ensure_non_negative(name: &'static str, value: f64) -> Result<f64> {
+pub(crate) fn ensure_non_negative(name: &'static str, value: f64) -> Result<f64> {
     ensure_finite(name, value)?;
     if value >= 0.0 {
         Ok(value)

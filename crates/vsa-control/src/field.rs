@@ -107,7 +107,8 @@ impl ControlPoint {
         self.eval.energy
     }
 
-    /// `Ḟ = V q̇ + (L_{v_r}F) ṙ` (5.10).
+    /// `Ḟ = V q̇ + (L_{v_r}F) ṙ` (5.10). Plain arithmetic: non-finite input or overflow
+    /// propagates.
     ///
     /// # Panics
     /// If `qdot` has the wrong dimension.
@@ -118,6 +119,7 @@ impl ControlPoint {
     }
 
     /// Power into the springs through the control port, `P_C = e_Sᵀ A q̇ = −τᵀ q̇` (W), eq. (5.5).
+    /// Plain arithmetic: non-finite input or overflow propagates.
     ///
     /// # Panics
     /// If `qdot` has the wrong dimension.

@@ -12,7 +12,7 @@ pub use control::{
     ControlRate, Controller, Demand, EnergyWeight, ForceLaw, KERNEL_RTOL, KernelSplit,
     StiffnessLaw, StiffnessPart, efficient_rate, nominal_rate, stiffness_part, weighted_pinv,
 };
-pub use error::{Error, Result, ensure_finite, ensure_non_negative, ensure_positive};
+pub use error::{Error, Result};
 pub use field::{ControlPoint, DOMAIN_RTOL};
 pub use joint::{
     ClosedLoop, ClosedLoopRun, Disturbance, LinearJoint, PdGains, SIM_MAX_SAMPLES, Sample,

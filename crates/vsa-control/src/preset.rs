@@ -161,7 +161,9 @@ impl DisturbanceExperiment {
     /// F = 0 = F_d(0)), lever `q1 = ℓ √(k/K_d)` so that K(0) = K_d. Returns `(q, r)` and `ẋ(0)`.
     ///
     /// # Errors
-    /// A non-positive stiffness target.
+    /// [`crate::Error::NonPositive`] / [`crate::Error::NonFinite`] for the stiffness target;
+    /// [`crate::Error::Design`] if `q1 = ℓ √(k/K_d)` or the reference start is not finite
+    /// (e.g. a negative `k`).
     pub fn start(&self) -> Result<(Configuration, f64)> {
         ensure_positive("stiffness_target", self.stiffness_target)?;
         let q1 = self.lever_length * (self.spring_constant / self.stiffness_target).sqrt();

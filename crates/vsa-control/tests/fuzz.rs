@@ -17,8 +17,7 @@ use vsa_control::{
     DisturbanceExperiment, EnergyWeight, Error, ForceLaw, KernelSplit, LinearJoint, LinkReference,
     PdGains, Regeneration, SimOptions, SineReference, StiffnessDefinition, StiffnessLaw,
     StiffnessMechanism, StiffnessSchedule, Stroke, TwoMassJoint, TwoMassParams, actuator_abs_work,
-    efficient_rate, ensure_finite, ensure_non_negative, ensure_positive, motion_energy,
-    nominal_rate, stiffness_part, track_link, weighted_pinv,
+    efficient_rate, motion_energy, nominal_rate, stiffness_part, track_link, weighted_pinv,
 };
 use vsa_designs::{Awas, AwasParams, Configuration, VsaUt, VsaUtParams};
 
@@ -64,9 +63,6 @@ proptest! {
 
     #[test]
     fn constructors_and_plain_laws(a in wild(), b in wild(), c in wild(), d in wild()) {
-        if let Ok(v) = ensure_finite("a", a) { prop_assert!(v.is_finite()); }
-        if let Ok(v) = ensure_positive("a", a) { prop_assert!(v.is_finite() && v > 0.0); }
-        if let Ok(v) = ensure_non_negative("a", a) { prop_assert!(v.is_finite() && v >= 0.0); }
         if let Ok(l) = ForceLaw::new(a) { prop_assert!(l.gain() > 0.0 && l.gain().is_finite()); }
         if let Ok(l) = StiffnessLaw::new(a, b) { prop_assert!(finite(&[l.target(), l.gain()])); }
         if let Ok(w) = EnergyWeight::new(a, b) {

@@ -131,7 +131,7 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 ///
 /// # Errors
 /// [`Error::NonFinite`] if `value` is NaN or infinite.
-pub fn ensure_finite(name: &'static str, value: f64) -> Result<f64> {
+pub(crate) fn ensure_finite(name: &'static str, value: f64) -> Result<f64> {
     if value.is_finite() {
         Ok(value)
     } else {
@@ -143,7 +143,7 @@ pub fn ensure_finite(name: &'static str, value: f64) -> Result<f64> {
 ///
 /// # Errors
 /// [`Error::NonFinite`] or [`Error::NonPositive`].
-pub fn ensure_positive(name: &'static str, value: f64) -> Result<f64> {
+pub(crate) fn ensure_positive(name: &'static str, value: f64) -> Result<f64> {
     ensure_finite(name, value)?;
     if value > 0.0 {
         Ok(value)

@@ -22,7 +22,7 @@ pub use designs::{
     Antagonistic, Awas, AwasParams, BuiltinDesign, QuadraticSpringParams, VsaUt, VsaUtParams, Vsj,
     low_discrepancy,
 };
-pub use error::{Error, Result, ensure_finite, ensure_positive};
+pub use error::{Error, Result};
 pub use flows::{
     INVERSE_RTOL, METRIC_RTOL, MFrame, POWER_RTOL, PowerFlows, equilibrium_position, m_frame,
     power_flows, rate_jacobian, velocity_for,

@@ -32,6 +32,9 @@ pub struct LoadParams {
 /// is a state of its own. The dynamics keep the invariant `s − λ(q, r)` constant (since
 /// `ṡ = A q̇ + B ṙ`); start on `s = λ(q, r)`. The trait methods cannot fail, so the state is not
 /// validated here: check the design's domain along a trajectory (e.g. with `spring_state`).
+/// Documented outcome: for a finite state whose products do not overflow they return finite
+/// values; otherwise NaN/±∞ propagate (phs-core's solvers then stop with `NonFiniteState`). A
+/// state vector of the wrong length panics (a programmer error).
 ///
 /// # Examples
 /// ```

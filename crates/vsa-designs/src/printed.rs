@@ -7,6 +7,12 @@
 //!
 //! Arguments are the design parameters and the configuration `(q1, q2, r)` in the units of
 //! the corresponding design type.
+//!
+//! Documented outcome for bad input: these are plain arithmetic, unvalidated (they reproduce
+//! the report, not a model). They never panic; they are finite for finite arguments away from
+//! their poles (`q1 = 0`, `k (s1 + s2) ≤ 0`, `s_i < 0` under a square root) and ±∞/NaN there
+//! or when a product overflows. The validated counterparts are the [`VsaDesign`](crate::VsaDesign)
+//! methods.
 
 use std::f64::consts::FRAC_PI_2;
 

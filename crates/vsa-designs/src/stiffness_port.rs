@@ -69,23 +69,24 @@ impl<N: Fn(f64) -> f64> StiffnessPort<N> {
         &self.params
     }
 
-    /// `n(t)`.
+    /// `n(t)`, the user's closure as is (not validated: the model assumes a finite `n > 0`).
     pub fn n(&self, t: f64) -> f64 {
         (self.modulation)(t)
     }
 
-    /// Apparent stiffness `K = n(t)² k` (N/m).
+    /// Apparent stiffness `K = n(t)² k` (N/m). Plain arithmetic: `≥ 0` and never NaN for a finite
+    /// `n(t)` (`+∞` beyond `f64::MAX`); NaN for a NaN `n(t)`.
     pub fn stiffness(&self, t: f64) -> f64 {
         let n = self.n(t);
         n * n * self.params.spring_constant
     }
 
-    /// Spring energy `½ k s²` (J).
+    /// Spring energy `½ k s²` (J); plain arithmetic (overflow gives `+∞`).
     pub fn spring_energy(&self, s: f64) -> f64 {
         0.5 * self.params.spring_constant * s * s
     }
 
-    /// Load energy `p²/(2m)` (J).
+    /// Load energy `p²/(2m)` (J); plain arithmetic (overflow gives `+∞`).
     pub fn load_energy(&self, p: f64) -> f64 {
         0.5 * p * p / self.params.load_mass
     }
@@ -93,7 +94,8 @@ impl<N: Fn(f64) -> f64> StiffnessPort<N> {
     /// The MTF of Figure 3.4 at time `t` as a phs-core Dirac structure (ports `S`, `Ibar`).
     ///
     /// # Errors
-    /// [`crate::Error::Phs`] if `n(t)` is not finite.
+    /// [`crate::Error::Phs`] if `n(t)` is not finite. `n(t) = 0` gives the degenerate,
+    /// disconnecting MTF (`f_S = 0`, `ē_I = 0`), a valid Dirac structure.
     pub fn mtf_at(&self, t: f64) -> Result<DiracStructure> {
         let n = self.n(t);
         let mtf = Mtf::new("S", "Ibar", move |_m: &DVector<f64>| {

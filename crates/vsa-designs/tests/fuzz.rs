@@ -15,9 +15,8 @@ use proptest::prelude::*;
 use vsa_designs::{
     Antagonistic, Awas, AwasParams, BuiltinDesign, Configuration, DatasheetSpec, Dims, DualScalar,
     Error, LoadParams, QuadraticSpringParams, StiffnessPort, StiffnessPortParams, VsaDesign, VsaUt,
-    VsaUtParams, VsaWithLoad, Vsj, datasheet, efficiency_report, ensure_finite, ensure_positive,
-    equilibrium_position, low_discrepancy, m_frame, power_flows, printed, rate_jacobian,
-    velocity_for,
+    VsaUtParams, VsaWithLoad, Vsj, datasheet, efficiency_report, equilibrium_position,
+    low_discrepancy, m_frame, power_flows, printed, rate_jacobian, velocity_for,
 };
 
 fn config(cases: u32) -> ProptestConfig {
@@ -221,8 +220,6 @@ proptest! {
     fn scalars_configurations_and_parameters(
         a in wild(), b in wild(), c in wild(), i in any::<usize>(), kind in any::<u8>(),
     ) {
-        if let Ok(v) = ensure_finite("a", a) { prop_assert!(v.is_finite()); }
-        if let Ok(v) = ensure_positive("a", a) { prop_assert!(v.is_finite() && v > 0.0); }
         if let Ok(cf) = Configuration::new(&[a, b], c) {
             prop_assert!(finite(cf.q().as_slice()) && cf.r().is_finite());
             if let Ok(c2) = cf.with_r(a) { prop_assert!(c2.r().is_finite()); }
