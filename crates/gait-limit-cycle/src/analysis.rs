@@ -37,6 +37,7 @@ pub struct Bifurcation {
 
 /// One point of a continued branch.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BranchPoint {
     /// Parameter value.
     pub parameter: f64,
@@ -48,6 +49,7 @@ pub struct BranchPoint {
 
 /// A branch of period-p fixed points.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Branch {
     /// Period p.
     pub period: usize,
@@ -59,6 +61,7 @@ pub struct Branch {
 
 /// Options of [`continue_branch`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ContinuationOptions {
     /// First parameter step (default 5e-4).
     pub step: f64,
@@ -214,6 +217,7 @@ where
 
 /// One column of a brute-force bifurcation diagram.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DiagramColumn {
     /// Parameter value.
     pub parameter: f64,

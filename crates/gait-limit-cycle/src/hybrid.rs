@@ -118,6 +118,7 @@ impl<H: HybridSystem + ?Sized> EventFunctions for Guards<'_, H> {
 
 /// Options of a stride simulation.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct StrideOptions {
     /// Integrator options (default rtol = atol = 1e-11).
     pub solver: SolverOptions,
@@ -147,6 +148,7 @@ impl Default for StrideOptions {
 
 /// A completed stride (from the start state to just after the reset).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Stride {
     /// Duration (model time units).
     pub duration: f64,
@@ -162,6 +164,7 @@ pub struct Stride {
 
 /// The outcome of a stride: a step or a typed failure.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum StrideOutcome {
     /// The stride ended with a reset.
     Step(Stride),

@@ -25,6 +25,7 @@ use crate::flow::{AsOde, Autonomous, flow_for, step_to_event};
 
 /// A hyperplane section `nᵀ x = c` crossed in a given direction (of `nᵀ x − c`).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Section {
     /// Normal n.
     pub normal: DVector<f64>,
@@ -59,6 +60,7 @@ impl Section {
 
 /// Options of [`find_limit_cycle`].
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CycleOptions {
     /// Integrator options (default rtol = 1e-12, atol = 1e-12: the orbit is wanted to ≈ 1e-10).
     pub solver: SolverOptions,
@@ -92,6 +94,7 @@ impl Default for CycleOptions {
 
 /// A located periodic orbit.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LimitCycle {
     /// Period T (time units of the system).
     pub period: f64,

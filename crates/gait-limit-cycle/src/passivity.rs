@@ -27,6 +27,7 @@ pub const KYP_TOL: f64 = 1e-10;
 /// A passive single-input single-output LTI system `(A, B, C)` with a quadratic storage
 /// `S = ½ xᵀ P x` certified by the KYP conditions.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PassiveLti {
     a: DMatrix<f64>,
     b: DVector<f64>,

@@ -48,6 +48,7 @@ pub trait SectionChart {
 
 /// One application of a Poincaré map.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum MapOutcome {
     /// The image `z' = S(z)`, the return time and (if requested) the Jacobian `DS(z)`.
     Step {
@@ -230,6 +231,7 @@ pub enum JacobianMethod {
 
 /// Options of [`find_fixed_point`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FixedPointOptions {
     /// Newton stops when `‖S(z) − z‖∞ ≤ tol`, default 1e-11 (the stride map is evaluated to
     /// ≈ 1e-11 by default, so smaller residuals are round-off; a residual within 10·tol is
@@ -265,6 +267,7 @@ impl Default for FixedPointOptions {
 
 /// A fixed point `z* = S(z*)` with its linearisation.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FixedPoint {
     /// The fixed point.
     pub z: Vec<f64>,
@@ -439,6 +442,7 @@ pub fn find_fixed_point<M: PoincareMap + ?Sized>(
 
 /// Result of iterating a map from a point: the period of the attractor reached, if any.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Periodicity {
     /// A period-p orbit (`‖z_{k+p} − z_k‖∞ ≤ tol` on the recorded iterates) with its points.
     Period {

@@ -9,6 +9,9 @@ use gait_limit_cycle::compliant::{CompliantParams, HuntCrossley};
 use gait_limit_cycle::{
     CompassParams, Lienard, LienardDomain, LurieOscillator, VanDerPol, check_lienard,
 };
+use gait_limit_cycle::{
+    FixedPointOptions, SimplestWalker, StrideMap, StrideOptions, find_fixed_point,
+};
 
 /// Serialize to JSON text and read it back.
 fn json_round_trip<T: serde::Serialize + serde::de::DeserializeOwned>(x: &T) -> T {
@@ -52,4 +55,17 @@ fn validated_types_serialize_what_their_constructor_needs() {
         v["p"]["k"].as_f64().unwrap(),
     );
     assert_eq!(VanDerPol::new(mu, k).unwrap(), vdp);
+}
+
+#[test]
+fn fixed_point_of_the_simplest_walker_round_trips() {
+    let walker = SimplestWalker::garcia_1998(0.009).unwrap();
+    let map = StrideMap::new(&walker, StrideOptions::default());
+    let opts = FixedPointOptions::default();
+    assert_eq!(json_round_trip(&opts), opts);
+    let fp = find_fixed_point(&map, &walker.seed(), &opts).unwrap();
+    assert_eq!(json_round_trip(&fp), fp);
+    // the stride options hold `h_max = ∞`, which JSON writes as null: a typed error on reading
+    let text = serde_json::to_string(&StrideOptions::default()).unwrap();
+    assert!(serde_json::from_str::<StrideOptions>(&text).is_err());
 }

@@ -16,6 +16,7 @@ pub(crate) const MAX_CPG_DIM: usize = 32;
 
 /// Which legs are coupled.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Coupling {
     /// Every leg with every other leg (default): the shifted phases `θ_i − 2πψ_i` form an
     /// all-to-all Kuramoto network of identical oscillators, whose in-phase state attracts
@@ -53,6 +54,7 @@ impl Coupling {
 
 /// The oscillator model of a [`Cpg`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum OscillatorModel {
     /// Phase oscillators with critically damped amplitude dynamics (Ijspeert 2008).
     Phase,
@@ -62,6 +64,7 @@ pub enum OscillatorModel {
 
 /// Network parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CpgParams {
     /// Coupling weight w: (rad/s per rad of amplitude) for the phase network, (1/s) for Hopf.
     /// Default 5.
@@ -103,6 +106,7 @@ impl CpgParams {
 
 /// The high-level command of the CPG.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CpgCommand {
     /// Oscillation frequency ν (Hz), `0 < ν ≤ 50`.
     pub frequency_hz: f64,
@@ -213,6 +217,7 @@ pub struct Cpg {
 
 /// Phase, phase rate, amplitude and amplitude rate of one oscillator.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct OscillatorOutput {
     /// Phase θ (rad, unwrapped for the phase network, in (−π, π] for Hopf).
     pub phase: f64,
@@ -596,6 +601,7 @@ impl OdeSystem for Cpg {
 
 /// Hip angles of one leg (rad).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct HipTarget {
     /// Fore-aft (protraction positive) angle (rad).
     pub fore_aft: f64,
@@ -610,6 +616,7 @@ pub struct HipTarget {
 /// Map from oscillator (phase, amplitude) to the two hip DOF; see the
 /// [`Cpg`] documentation.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct HipMap {
     /// λ: lift amplitude per fore-aft amplitude (dimensionless), default 0.5.
     pub lift_ratio: f64,

@@ -8,6 +8,7 @@ pub const LEG_COUNT: usize = 6;
 /// The six legs, in the order used by every array of this crate:
 /// `[L1, L2, L3, R1, R2, R3]` (1 = front, 2 = middle, 3 = hind; L = left, R = right).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Leg {
     /// Left front.
     L1,
@@ -52,6 +53,7 @@ impl Leg {
 /// References: D. M. Wilson, "Insect walking", Annu. Rev. Entomol. 11 (1966) 103–122 (the
 /// metachronal gait family); the tripod gait is the one of report §2.3.3.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Gait {
     /// Alternating tripod, duty factor 1/2 (report §2.3.3).
     Tripod,

@@ -34,6 +34,7 @@ pub const DIRAC_RTOL: f64 = 1e-10;
 
 /// A named port of dimension `dim` (a multi-bond when `dim > 1`).
 #[derive(Debug, Clone, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Port {
     /// Unique name within a structure.
     pub name: String,
@@ -53,6 +54,7 @@ impl Port {
 
 /// Which variable of a port is the *input* of the hybrid representation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Causality {
     /// The effort is imposed (input); the flow is the output (e.g. the storage
     /// port of (4.4): `e_S → f_S`).
@@ -82,6 +84,7 @@ pub enum Causality {
 /// assert!(dirac.max_power_residual(100, 7) < 1e-14);
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct DiracStructure {
     ports: Vec<Port>,
     /// `n × n` flow coefficients.

@@ -93,6 +93,7 @@ impl<P: PortHamiltonian, U: Fn(f64) -> DVector<f64>> OdeSystem for LedgerOde<'_,
 
 /// How [`simulate_ledger`] integrates.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum LedgerMethod {
     /// An adaptive method of [`solve`] on the augmented ODE; records as `options.record` says.
     Adaptive {
@@ -112,6 +113,7 @@ pub enum LedgerMethod {
 
 /// One row of an [`EnergyLedger`] (J, at time `t` in s).
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LedgerRow {
     /// Time (s).
     pub t: f64,
@@ -151,6 +153,7 @@ pub struct LedgerRow {
 ///   are the exact discrete ones `h ȳ_i ū_i` and `h ∇̄HᵀR∇̄H` of each step (input sampled at the
 ///   step midpoint), so the residual is at round-off; the trajectory itself is then of order 2.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct EnergyLedger {
     /// Stored energy at `t0` (J).
     pub initial: f64,

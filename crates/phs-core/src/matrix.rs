@@ -61,6 +61,7 @@ fn check_square(name: &'static str, m: &DMatrix<f64>) -> Result<()> {
 /// assert!(SkewSymmetric::new(DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 1.0, 0.0])).is_err());
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct SkewSymmetric(DMatrix<f64>);
 
 impl SkewSymmetric {
@@ -133,6 +134,7 @@ impl SkewSymmetric {
 /// assert!(Dissipation::new(DMatrix::from_row_slice(1, 1, &[-0.1])).is_err());
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Dissipation(DMatrix<f64>);
 
 impl Dissipation {

@@ -78,6 +78,7 @@ pub trait PortHamiltonian {
 /// `dh_dt = supplied − dissipated + internal`, where `internal = ∇Hᵀ J ∇H`
 /// vanishes for a skew-symmetric `J` (it is reported to make that visible).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PowerBalance {
     /// `dH/dt = ∇Hᵀ ẋ` (W).
     pub dh_dt: f64,
@@ -141,6 +142,7 @@ where
 /// approx::assert_relative_eq!(pb.supplied, 0.5 * 0.4 / m, epsilon = 1e-15);
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct LinearPhs {
     q: DMatrix<f64>,
     j: SkewSymmetric,

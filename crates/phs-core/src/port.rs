@@ -8,10 +8,12 @@ use nalgebra::DVector;
 
 /// A flow vector `f ∈ V` (velocities, currents, …).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Flow(pub DVector<f64>);
 
 /// An effort vector `e ∈ V*` (forces, voltages, …), dual to [`Flow`].
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Effort(pub DVector<f64>);
 
 impl Flow {
@@ -58,6 +60,7 @@ pub fn power(e: &Effort, f: &Flow) -> f64 {
 /// structure, so power continuity reads `Σ ⟨e_i|f_i⟩ = 0`. A bond pointing *out*
 /// of the element is represented by flipping the sign of its flow.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Orientation {
     /// Half arrow points into the element: `⟨e|f⟩` is power received.
     In,

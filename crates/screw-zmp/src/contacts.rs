@@ -32,6 +32,7 @@ use crate::zmp::{GroundPlane, ZmpOptions};
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PointContact {
     point: Point3<f64>,
     force: Vector3<f64>,
@@ -194,6 +195,7 @@ pub fn center_of_pressure(
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum PolygonLocation {
     /// Strictly inside (farther than the edge tolerance from the boundary).
     Inside,
@@ -226,6 +228,7 @@ pub enum PolygonLocation {
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct SupportPolygon {
     plane: GroundPlane,
     basis: (Vector3<f64>, Vector3<f64>),

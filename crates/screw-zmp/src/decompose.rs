@@ -32,6 +32,7 @@ pub const GEOMETRIC_TOLERANCE: f64 = 1e-9;
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Theorem {
     /// DEC1: a pure force into two pure forces.
     Dec1,
@@ -65,6 +66,7 @@ pub enum Theorem {
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum Condition {
     /// The wrench must be a pure force (λ = 0).
@@ -214,6 +216,7 @@ impl std::fmt::Display for Condition {
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct TwoComponents {
     /// v₁, v₂ (N for forces/finite pitch, N·m for pure moments).
     pub intensities: [f64; 2],
@@ -253,6 +256,7 @@ impl TwoComponents {
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LeastSquares {
     /// Minimum-norm least-squares intensities.
     pub intensities: [f64; 2],
@@ -524,6 +528,7 @@ pub fn dec2_moment_into_moments(
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct ForcePlusMoment {
     /// v'_f (N), signed along the force axis direction.
     pub force_intensity: f64,

@@ -37,6 +37,7 @@ pub const STANDARD_GRAVITY: f64 = 9.806_65;
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct CentroidalMotion {
     mass: f64,
     com: Point3<f64>,

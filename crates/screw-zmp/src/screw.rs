@@ -17,6 +17,7 @@ use crate::spatial::{UnitAxis, Wrench};
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Line {
     point: Point3<f64>,
     direction: UnitAxis,
@@ -100,6 +101,7 @@ impl Line {
 /// assert_eq!(Pitch::Infinite.finite(), None);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Pitch {
     /// A finite pitch λ (m).
     Finite(f64),
@@ -134,6 +136,7 @@ impl Pitch {
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Screw {
     axis: Line,
     pitch: Pitch,
@@ -371,6 +374,7 @@ impl Wrench {
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct WrenchOnScrew {
     /// The screw; its axis point is the one closest to the origin, its direction f/|f|.
     pub screw: Screw,

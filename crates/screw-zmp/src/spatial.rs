@@ -33,6 +33,7 @@ use crate::error::{Error, Result, check_f64, check_overflow_vec, check_vec};
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct UnitAxis(Unit<Vector3<f64>>);
 
 impl UnitAxis {
@@ -155,6 +156,7 @@ impl UnitAxis {
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Wrench {
     moment: Vector3<f64>,
     force: Vector3<f64>,
@@ -430,6 +432,7 @@ impl Wrench {
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Twist {
     angular: Vector3<f64>,
     linear: Vector3<f64>,

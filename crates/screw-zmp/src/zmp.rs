@@ -33,6 +33,7 @@ pub const DEFAULT_MIN_NORMAL_FORCE: f64 = 1e-6;
 /// assert!(ZmpOptions::new(f64::NAN).is_err());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct ZmpOptions {
     min_normal_force: f64,
 }
@@ -91,6 +92,7 @@ impl ZmpOptions {
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct GroundPlane {
     point: Point3<f64>,
     normal: UnitAxis,
@@ -267,6 +269,7 @@ impl GroundPlane {
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Zmp {
     /// The ZMP `p_AoZ_A` (m), on the plane.
     pub point: Point3<f64>,
@@ -421,6 +424,7 @@ pub fn zmp_on_plane(w_ao_a: &Wrench, plane: &GroundPlane, opts: &ZmpOptions) -> 
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct ZmpConstruction {
     /// The screw of the wrench (Poinsot) and its intensity v = |f|.
     pub screw: WrenchOnScrew,

@@ -101,6 +101,7 @@ pub fn discrete_gradient<P: PortHamiltonian + ?Sized>(
 
 /// Options of the [`DiscreteGradient`] method.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DiscreteGradientOptions {
     /// Fixed step size h (s), > 0.
     pub h: f64,
@@ -147,6 +148,7 @@ impl DiscreteGradientOptions {
 /// residual  = stored − (supplied − dissipated)        (round-off)
 /// ```
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DgStep {
     /// Start time of the step (s).
     pub t: f64,

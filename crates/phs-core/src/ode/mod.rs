@@ -276,6 +276,7 @@ impl<F: Fn(f64, &[f64], &mut [f64])> OdeSystem for FnSystem<F> {
 
 /// Crossing direction of an event function.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Direction {
     /// g goes from negative to non-negative.
     Rising,
@@ -382,6 +383,7 @@ impl<G: Fn(f64, &[f64]) -> f64> EventFunctions for EventFn<G> {
 
 /// Relative and absolute error tolerances (see the [module docs](self) for the norm).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Tolerances {
     /// Relative tolerance (dimensionless), `MIN_RTOL ≤ rtol ≤ 1`.
     pub rtol: f64,
@@ -439,6 +441,7 @@ impl Default for Tolerances {
 
 /// What [`solve`] stores in [`Solution::t`]/[`Solution::x`].
 #[derive(Clone, Debug, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Record {
     /// The initial state and the state after every accepted step (default).
     #[default]
@@ -455,6 +458,7 @@ pub enum Record {
 /// Fields are public; every solver validates them ([`SolverOptions::validate`]) when it is
 /// created.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SolverOptions {
     /// Error tolerances (default [`Tolerances::default`]).
     pub tolerances: Tolerances,
@@ -585,6 +589,7 @@ impl SolverOptions {
 
 /// Why an integration stopped.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum StopReason {
     /// `t_end` was reached.
     ReachedEnd,
@@ -599,6 +604,7 @@ pub enum StopReason {
 
 /// Result of one [`Stepper::step`].
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum StepOutcome {
     /// One step was accepted; non-terminal events met in it are in [`Stepper::last_events`].
     Step,
@@ -616,6 +622,7 @@ pub enum StepOutcome {
 
 /// One located zero crossing.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct EventHit {
     /// Index of the event function.
     pub index: usize,
@@ -631,6 +638,7 @@ pub struct EventHit {
 
 /// Work counters of a solver.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SolverStats {
     /// Accepted steps.
     pub steps: usize,
@@ -698,6 +706,7 @@ pub trait Stepper {
 
 /// Integration method for [`solve`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum Method {
     /// Explicit Dormand–Prince 5(4) ([`Dopri5`]).

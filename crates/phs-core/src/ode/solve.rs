@@ -8,6 +8,7 @@ use crate::{Error, Result};
 
 /// A recorded trajectory with its events and stop reason.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Solution {
     /// Recorded times (s), increasing.
     pub t: Vec<f64>,

@@ -1,0 +1,81 @@
+//! With the `serde` feature: solver options, solutions and energy ledgers survive a JSON round
+//! trip unchanged (bitwise: serde_json writes the shortest round-tripping decimal and the
+//! dev-dependency enables its exact `float_roundtrip` parser). JSON has no infinity: the default
+//! `h_max = ∞` is written as `null` and reading it back is a typed serde error, not a panic.
+//! Structure-carrying model types (`LinearPhs`, `SkewSymmetric`, `Dissipation`,
+//! `DiracStructure`) are serialize-only: their JSON holds the matrices, and the validating
+//! constructors rebuild the same value from them.
+#![cfg(feature = "serde")]
+
+use nalgebra::{DMatrix, DVector};
+use phs_core::ode::{Direction, EventFn, FnSystem, Method, Record, SolverOptions, solve};
+use phs_core::{Dissipation, LedgerMethod, LinearPhs, SkewSymmetric, simulate_ledger};
+
+/// Serialize to JSON text and read it back.
+fn json_round_trip<T: serde::Serialize + serde::de::DeserializeOwned>(x: &T) -> T {
+    serde_json::from_str(&serde_json::to_string(x).unwrap()).unwrap()
+}
+
+/// Mass–spring–damper `x = (q, p)`, `H = ½ k q² + p²/(2m)`, force port on `p`.
+fn oscillator() -> LinearPhs {
+    let (k, m, c) = (4.0, 2.0, 0.3);
+    LinearPhs::new(
+        DMatrix::from_row_slice(2, 2, &[k, 0.0, 0.0, 1.0 / m]),
+        SkewSymmetric::new(DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -1.0, 0.0])).unwrap(),
+        Dissipation::new(DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 0.0, c])).unwrap(),
+        DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
+    )
+    .unwrap()
+}
+
+#[test]
+fn solver_options_round_trip_and_infinity_is_a_typed_error() {
+    let opts = SolverOptions::new(1e-9, 1e-12)
+        .unwrap()
+        .with_h_max(0.01)
+        .unwrap()
+        .with_record(Record::Times(vec![0.0, 0.5, 1.0]));
+    assert_eq!(json_round_trip(&opts), opts);
+
+    let default = SolverOptions::default();
+    let text = serde_json::to_string(&default).unwrap();
+    assert!(text.contains("\"h_max\":null"), "{text}");
+    assert!(serde_json::from_str::<SolverOptions>(&text).is_err());
+}
+
+#[test]
+fn solution_with_event_round_trips() {
+    let sys = FnSystem::new(1, |_t: f64, x: &[f64], dx: &mut [f64]| {
+        dx[0] = -1000.0 * (x[0] - 2.0)
+    });
+    let half = EventFn::new(Direction::Rising, |_t: f64, x: &[f64]| x[0] - 1.0);
+    let opts = SolverOptions::new(1e-8, 1e-10).unwrap();
+    let sol = solve(Method::Radau5, &sys, 0.0, &[0.0], 1.0, &half, &opts).unwrap();
+    assert_eq!(sol.events.len(), 1);
+    assert_eq!(json_round_trip(&sol), sol);
+}
+
+#[test]
+fn energy_ledger_and_method_round_trip() {
+    let method = LedgerMethod::DiscreteGradient { h: 0.05 };
+    assert_eq!(json_round_trip(&method), method);
+    let x0 = DVector::from_vec(vec![0.1, 0.0]);
+    let input = |t: f64| DVector::from_vec(vec![t.sin()]);
+    let ledger = simulate_ledger(oscillator(), input, 0.0, &x0, 2.0, &method).unwrap();
+    assert_eq!(json_round_trip(&ledger), ledger);
+}
+
+#[test]
+fn model_json_rebuilds_the_model_through_its_constructors() {
+    let sys = oscillator();
+    let v = serde_json::to_value(&sys).unwrap();
+    let m = |k: &str| serde_json::from_value::<DMatrix<f64>>(v[k].clone()).unwrap();
+    let rebuilt = LinearPhs::new(
+        m("q"),
+        SkewSymmetric::new(m("j")).unwrap(),
+        Dissipation::new(m("r")).unwrap(),
+        m("g"),
+    )
+    .unwrap();
+    assert_eq!(rebuilt, sys);
+}
