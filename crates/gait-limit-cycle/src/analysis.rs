@@ -5,7 +5,18 @@
 use nalgebra::Complex;
 use rayon::prelude::*;
 
-use crate::error::{Error, Result, ensure_positive};
+use crate::error::{Error, Result, ensure_in_open, ensure_positive};
+use crate::poincare::inf_norm_diff;
+
+/// Largest `(mu_end − mu0) / min_step` of [`continue_branch`]: 10⁷ (the smallest admissible
+/// advance per point, so this bounds the number of corrector solves; 10⁴ points cover a
+/// typical branch).
+pub const MAX_CONTINUATION_POINTS: usize = 10_000_000;
+
+/// Bisection budget of [`largest_disturbance`] and [`step_down_robustness`]: halving an
+/// interval of `f64::MAX` to the smallest subnormal takes < 2100 steps, so this bound is
+/// never the binding one for a representable tolerance; it only guards the loop.
+const MAX_BISECTIONS: usize = 2_100;
 use crate::hybrid::{FailureMode, HybridSystem, StrideOptions, StrideOutcome, simulate_stride};
 use crate::poincare::{
     FixedPointOptions, Iterated, MapOutcome, PoincareMap, SectionChart, find_fixed_point,
@@ -137,8 +148,17 @@ fn detect(a: &BranchPoint, b: &BranchPoint) -> Option<Bifurcation> {
 /// halved when the corrector fails (down to `min_step`, then the branch ends with a
 /// [`BifurcationKind::Fold`] at the last parameter reached if the last multiplier is near +1).
 ///
+/// Bounded: each accepted point advances the parameter by at least `min_step / 2` (or to
+/// `mu_end`), and between two accepted points the step is halved at most
+/// `log₂(step / min_step) + 1` times, so the number of corrector solves is finite; the
+/// range is limited to [`MAX_CONTINUATION_POINTS`] `· min_step`.
+///
 /// # Errors
-/// [`Error::InvalidRange`] if `mu_end ≤ mu0`; corrector errors at the first point.
+/// [`Error::InvalidRange`] if `mu_end ≤ mu0`, either is not finite, or
+/// `(mu_end − mu0) / min_step` exceeds [`MAX_CONTINUATION_POINTS`];
+/// [`Error::NonPositive`] / [`Error::OutOfRange`] for a `step` that is not finite and > 0 or a
+/// `min_step` outside `(0, step]`; [`Error::InvalidCount`] for `p = 0`; corrector errors at
+/// the first point.
 pub fn continue_branch<M, F>(
     map_at: F,
     mu0: f64,
@@ -151,15 +171,48 @@ where
     M: PoincareMap,
     F: Fn(f64) -> Result<M>,
 {
-    if mu_end.partial_cmp(&mu0) != Some(std::cmp::Ordering::Greater) {
-        return Err(Error::InvalidRange {
-            name: "continuation parameter",
-            min: mu0,
-            max: mu_end,
-            count: 0,
-        });
+    let bad_range = || Error::InvalidRange {
+        name: "continuation parameter",
+        min: mu0,
+        max: mu_end,
+        count: 0,
+    };
+    // ±∞ end points looped forever (`last + h` never reaches ∞, `−∞ + h` never moves)
+    if !(mu0.is_finite() && mu_end.is_finite())
+        || mu_end.partial_cmp(&mu0) != Some(std::cmp::Ordering::Greater)
+    {
+        return Err(bad_range());
     }
     ensure_positive("step", opts.step)?;
+    // min_step ≤ 0 (or NaN) let the step halve to 0, after which the continuation stood
+    // still at one parameter value forever
+    ensure_in_open("min_step", opts.min_step, 0.0, f64::INFINITY)?;
+    if opts.min_step > opts.step {
+        return Err(Error::OutOfRange {
+            name: "min_step",
+            value: opts.min_step,
+            min: 0.0,
+            max: opts.step,
+        });
+    }
+    let span = (mu_end - mu0) / opts.min_step;
+    if span.is_nan() || span > MAX_CONTINUATION_POINTS as f64 {
+        return Err(Error::InvalidRange {
+            name: "continuation parameter (range / min_step)",
+            min: mu0,
+            max: mu_end,
+            // saturating float → integer conversion
+            count: span as usize,
+        });
+    }
+    if p == 0 {
+        return Err(Error::InvalidCount {
+            name: "period",
+            count: 0,
+            min: 1,
+            max: usize::MAX,
+        });
+    }
     let solve = |mu: f64, guess: &[f64]| -> Result<BranchPoint> {
         let m = map_at(mu)?;
         let it = Iterated { map: &m, p };
@@ -233,7 +286,8 @@ pub struct DiagramColumn {
 /// Sequential in the parameter (each column seeds the next: the attractor is followed).
 ///
 /// # Errors
-/// Integrator errors; errors of `map_at`.
+/// Integrator errors; errors of `map_at`; [`Error::InvalidCount`] if `transient + record`
+/// overflows `usize`.
 pub fn bifurcation_diagram<M, F>(
     map_at: F,
     parameters: &[f64],
@@ -245,14 +299,21 @@ where
     M: PoincareMap,
     F: Fn(f64) -> Result<M>,
 {
+    let total = transient.checked_add(record).ok_or(Error::InvalidCount {
+        name: "transient + record iterations",
+        count: usize::MAX,
+        min: 0,
+        max: usize::MAX,
+    })?;
     let mut out = Vec::with_capacity(parameters.len());
     let mut start = seed.to_vec();
     for &mu in parameters {
         let m = map_at(mu)?;
         let mut z = start.clone();
-        let mut pts = Vec::with_capacity(record);
+        // grows with the recorded iterates (`with_capacity(record)` aborted for huge `record`)
+        let mut pts = Vec::new();
         let mut failure = None;
-        for k in 0..transient + record {
+        for k in 0..total {
             match m.apply(&z, false)? {
                 MapOutcome::Step { z: n, .. } => z = n,
                 MapOutcome::Failed { mode } => {
@@ -314,13 +375,15 @@ pub struct BasinCell {
 /// Test one initial condition `z0` against `criterion` (fixed point `center` for convergence).
 ///
 /// # Errors
-/// Integrator errors.
+/// [`Error::OutOfRange`] for a `convergence_tol` that is NaN or negative (`+∞` means
+/// survival only); integrator errors (a non-finite `z0` is [`Error::Ode`] for stride maps).
 pub fn basin_cell<M: PoincareMap + ?Sized>(
     map: &M,
     z0: &[f64],
     center: &[f64],
     criterion: &BasinCriterion,
 ) -> Result<BasinCell> {
+    check_criterion(criterion)?;
     let mut z = z0.to_vec();
     for k in 0..criterion.steps {
         match map.apply(&z, false)? {
@@ -334,17 +397,29 @@ pub fn basin_cell<M: PoincareMap + ?Sized>(
             }
         }
     }
-    let inside = criterion.convergence_tol.is_none_or(|tol| {
-        z.iter()
-            .zip(center)
-            .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()))
-            <= tol
-    });
+    let inside = criterion
+        .convergence_tol
+        .is_none_or(|tol| inf_norm_diff(&z, center) <= tol);
     Ok(BasinCell {
         inside,
         steps: criterion.steps,
         failure: None,
     })
+}
+
+/// `convergence_tol` must be ≥ 0 (NaN made every cell "outside" silently).
+fn check_criterion(criterion: &BasinCriterion) -> Result<()> {
+    if let Some(tol) = criterion.convergence_tol
+        && (tol.is_nan() || tol < 0.0)
+    {
+        return Err(Error::OutOfRange {
+            name: "convergence_tol",
+            value: tol,
+            min: 0.0,
+            max: f64::INFINITY,
+        });
+    }
+    Ok(())
 }
 
 /// A 2-D grid of deviations `(Δz_a, Δz_b)` around a fixed point on the section (other
@@ -361,9 +436,15 @@ pub struct BasinGrid {
 }
 
 impl BasinGrid {
-    /// Deviation of grid point `(i, j)`.
+    /// Deviation of grid point `(i, j)` (an axis with fewer than 2 points gives its range
+    /// start; [`basin_of_attraction`] rejects such grids).
     pub fn deviation(&self, i: usize, j: usize) -> [f64; 2] {
-        let f = |k: usize, n: usize, r: [f64; 2]| r[0] + (r[1] - r[0]) * k as f64 / (n - 1) as f64;
+        let f = |k: usize, n: usize, r: [f64; 2]| {
+            if n < 2 {
+                return r[0];
+            }
+            r[0] + (r[1] - r[0]) * k as f64 / (n - 1) as f64
+        };
         [
             f(i, self.counts[0], self.ranges[0]),
             f(j, self.counts[1], self.ranges[1]),
@@ -376,8 +457,13 @@ impl BasinGrid {
 /// thread count). `progress` is called once per finished cell (from any thread).
 ///
 /// # Errors
-/// [`Error::InvalidRange`] for fewer than 2 points per axis or an axis out of range;
-/// integrator errors.
+/// [`Error::InvalidRange`] for fewer than 2 points per axis, an axis out of range, a
+/// non-finite or empty deviation range, or more than [`MAX_BASIN_CELLS`] cells;
+/// [`Error::OutOfRange`] for a bad `convergence_tol`; integrator errors.
+///
+/// # Panics
+/// If `center.len() != map.dim()` (programmer error).
+#[track_caller]
 pub fn basin_of_attraction<M: PoincareMap + ?Sized>(
     map: &M,
     center: &[f64],
@@ -385,8 +471,13 @@ pub fn basin_of_attraction<M: PoincareMap + ?Sized>(
     criterion: &BasinCriterion,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<BasinCell>> {
+    assert_eq!(center.len(), map.dim(), "center has wrong dimension");
+    check_criterion(criterion)?;
+    let cells = grid.counts[0].checked_mul(grid.counts[1]);
     for a in 0..2 {
         if grid.counts[a] < 2
+            || cells.is_none_or(|c| c > MAX_BASIN_CELLS)
+            || !(grid.ranges[a][0].is_finite() && grid.ranges[a][1].is_finite())
             || grid.axes[a] >= map.dim()
             || grid.ranges[a][1].partial_cmp(&grid.ranges[a][0])
                 != Some(std::cmp::Ordering::Greater)
@@ -415,13 +506,22 @@ pub fn basin_of_attraction<M: PoincareMap + ?Sized>(
         .collect()
 }
 
+/// Largest number of cells of [`basin_of_attraction`]: 10⁸ (`counts[0] · counts[1]`
+/// overflowed `usize` for huge counts; the report's basin has 900).
+pub const MAX_BASIN_CELLS: usize = 100_000_000;
+
 /// Largest `s ∈ [0, s_max]` such that `center + s·direction` still satisfies `criterion`
 /// ("the largest applied disturbance with which the walker still converges", report §2.2.2):
 /// scan `scan` equally spaced values, then bisect between the last success and the first
 /// failure to `tol`. Returns `(s, failure mode just beyond s)`.
 ///
+/// Bounded: `scan` map evaluations of `criterion.steps` strides, then a bisection that stops
+/// at `tol`, when the midpoint no longer moves (a `tol` below the spacing of f64 near `s`
+/// looped forever), or after 2100 halvings.
+///
 /// # Errors
-/// [`Error::NonPositive`] for bad `s_max`, `tol`; integrator errors.
+/// [`Error::NonPositive`] for bad `s_max`, `tol`; [`Error::OutOfRange`] for a bad
+/// `convergence_tol`; integrator errors.
 pub fn largest_disturbance<M: PoincareMap + ?Sized>(
     map: &M,
     center: &[f64],
@@ -433,6 +533,7 @@ pub fn largest_disturbance<M: PoincareMap + ?Sized>(
 ) -> Result<(f64, Option<FailureMode>)> {
     ensure_positive("s_max", s_max)?;
     ensure_positive("tol", tol)?;
+    check_criterion(criterion)?;
     let test = |s: f64| -> Result<BasinCell> {
         let z: Vec<f64> = center
             .iter()
@@ -457,8 +558,11 @@ pub fn largest_disturbance<M: PoincareMap + ?Sized>(
     let Some((mut h, mut mode)) = hi else {
         return Ok((s_max, None));
     };
-    while h - lo > tol {
+    for _ in 0..MAX_BISECTIONS {
         let mid = 0.5 * (lo + h);
+        if h - lo <= tol || mid <= lo || mid >= h {
+            break;
+        }
         let c = test(mid)?;
         if c.inside {
             lo = mid;
@@ -497,7 +601,11 @@ pub struct StepDownTrial {
 /// reduced state is within `criterion.convergence_tol` of `z_star`.
 ///
 /// # Errors
-/// Integrator errors.
+/// [`Error::NonFinite`] for a non-finite `height`; [`Error::OutOfRange`] for a bad
+/// `convergence_tol`; integrator errors.
+///
+/// # Panics
+/// If `z_star.len() != walker.reduced_dim()` (programmer error).
 pub fn step_down_trial<W: StepDown>(
     walker: &W,
     z_star: &[f64],
@@ -505,6 +613,7 @@ pub fn step_down_trial<W: StepDown>(
     opts: &StrideOptions,
     criterion: &BasinCriterion,
 ) -> Result<StepDownTrial> {
+    check_criterion(criterion)?;
     let dropped = walker.with_ground_drop(height)?;
     let mut x = vec![0.0; walker.dim()];
     walker.lift(z_star, &mut x);
@@ -525,12 +634,9 @@ pub fn step_down_trial<W: StepDown>(
     }
     let mut z = vec![0.0; walker.reduced_dim()];
     walker.project(&x, &mut z);
-    let recovered = criterion.convergence_tol.is_none_or(|tol| {
-        z.iter()
-            .zip(z_star)
-            .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()))
-            <= tol
-    });
+    let recovered = criterion
+        .convergence_tol
+        .is_none_or(|tol| inf_norm_diff(&z, z_star) <= tol);
     Ok(StepDownTrial {
         height,
         recovered,
@@ -543,8 +649,12 @@ pub fn step_down_trial<W: StepDown>(
 /// recovered and the first failed height). Returns the height and the failure mode just above
 /// it (`None` if every height up to `h_max` was recovered from).
 ///
+/// Bounded like [`largest_disturbance`] (scan, then a bisection that stops at `tol`, when the
+/// midpoint no longer moves, or after 2100 halvings).
+///
 /// # Errors
-/// [`Error::NonPositive`] for bad `h_max`, `tol`; integrator errors.
+/// [`Error::NonPositive`] for bad `h_max`, `tol`; [`Error::OutOfRange`] for a bad
+/// `convergence_tol`; integrator errors.
 pub fn step_down_robustness<W: StepDown>(
     walker: &W,
     z_star: &[f64],
@@ -556,6 +666,7 @@ pub fn step_down_robustness<W: StepDown>(
 ) -> Result<(f64, Option<FailureMode>)> {
     ensure_positive("h_max", h_max)?;
     ensure_positive("tol", tol)?;
+    check_criterion(criterion)?;
     let scan = scan.max(1);
     let mut lo = 0.0;
     let mut hi = None;
@@ -572,8 +683,11 @@ pub fn step_down_robustness<W: StepDown>(
     let Some((mut h, mut mode)) = hi else {
         return Ok((h_max, None));
     };
-    while h - lo > tol {
+    for _ in 0..MAX_BISECTIONS {
         let mid = 0.5 * (lo + h);
+        if h - lo <= tol || mid <= lo || mid >= h {
+            break;
+        }
         let t = step_down_trial(walker, z_star, mid, opts, criterion)?;
         if t.recovered {
             lo = mid;

@@ -93,6 +93,19 @@ pub enum Error {
         /// Size of the violation.
         defect: f64,
     },
+    /// A count (period, samples, grid points, continuation points) outside its admissible
+    /// range, e.g. a period of 0 or more trajectory samples than the documented budget.
+    #[error("`{name}` = {count} outside [{min}, {max}]")]
+    InvalidCount {
+        /// What is counted.
+        name: &'static str,
+        /// The count requested (saturated at `usize::MAX`).
+        count: usize,
+        /// Smallest admissible count.
+        min: usize,
+        /// Largest admissible count.
+        max: usize,
+    },
     /// No imaginary-axis crossing of the linearised loop was found for `0 < k ≤ k_max`.
     #[error("no pole of G_k reaches the imaginary axis for 0 < k <= {k_max}")]
     NoCrossing {

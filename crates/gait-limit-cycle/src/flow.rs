@@ -8,7 +8,46 @@ use phs_core::ode::{
     Dopri5, EventFunctions, NoEvents, OdeSystem, SolverOptions, StepOutcome, Stepper,
 };
 
-use crate::error::Result;
+use crate::error::{Error, Result};
+
+/// Iteration budget of the Schur decomposition behind every eigenvalue computation of this
+/// crate (nalgebra's `complex_eigenvalues` iterates without a bound and can spin forever on
+/// a matrix with NaN or overflowing entries). Small well-scaled matrices need < 100.
+pub(crate) const EIGEN_MAX_ITERATIONS: usize = 10_000;
+
+/// Eigenvalues of the square matrix `m` (unsorted) by a Schur decomposition with at most
+/// [`EIGEN_MAX_ITERATIONS`] iterations.
+///
+/// # Errors
+/// [`Error::NonFinite`] for a non-finite entry (or non-finite eigenvalues);
+/// [`Error::NoConvergence`] when the budget is exhausted.
+pub(crate) fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<nalgebra::Complex<f64>>> {
+    if m.is_empty() {
+        // nalgebra's Schur decomposition of a 0 × 0 matrix panics (usize underflow)
+        return Ok(Vec::new());
+    }
+    if let Some(&v) = m.iter().find(|v| !v.is_finite()) {
+        return Err(Error::NonFinite {
+            name: "matrix entry (eigenvalues)",
+            value: v,
+        });
+    }
+    let schur = nalgebra::Schur::try_new(m.clone(), f64::EPSILON, EIGEN_MAX_ITERATIONS).ok_or(
+        Error::NoConvergence {
+            what: "eigenvalues (Schur decomposition)",
+            iterations: EIGEN_MAX_ITERATIONS,
+            residual: f64::NAN,
+        },
+    )?;
+    let e: Vec<nalgebra::Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
+    if let Some(z) = e.iter().find(|z| !(z.re.is_finite() && z.im.is_finite())) {
+        return Err(Error::NonFinite {
+            name: "eigenvalue",
+            value: z.re,
+        });
+    }
+    Ok(e)
+}
 
 /// An autonomous ODE `ẋ = F(x)` (time in the model's unit, usually s) with its Jacobian
 /// `∂F/∂x`, the interface of the limit-cycle finder and of the flow of hybrid systems.
@@ -43,6 +82,14 @@ impl<T: Autonomous + ?Sized> Autonomous for &T {
 
 /// Central-difference Jacobian of `f: ℝⁿ → ℝᵐ` at `x` into the m × n matrix `jac`, step
 /// `δ_j = ε^{1/3} max(|x_j|, 1)` (see [`Autonomous::jacobian`]).
+///
+/// Infallible; documented outcome for hostile input: where `x_j ± δ_j` would overflow (|x_j|
+/// near `f64::MAX`) that side uses `x_j` itself (a one-sided difference), so the entries are
+/// finite whenever `f` is finite at the evaluated points; a non-finite `x` or `f` propagates.
+///
+/// # Panics
+/// If `x.len()` differs from the number of columns of `jac` (programmer error).
+#[track_caller]
 pub fn central_difference_jacobian(
     f: impl Fn(&[f64], &mut [f64]),
     x: &[f64],
@@ -60,10 +107,18 @@ pub fn central_difference_jacobian(
     let cbrt_eps = f64::EPSILON.cbrt();
     for j in 0..n {
         let d = cbrt_eps * x[j].abs().max(1.0);
+        // near ±f64::MAX the perturbed point overflows (x + δ = ∞, then ∞ − x = ∞ and the
+        // entry was NaN or 0): that side uses x itself (a one-sided difference)
         xp[j] = x[j] + d;
+        if !xp[j].is_finite() {
+            xp[j] = x[j];
+        }
         let dp = xp[j] - x[j];
         f(&xp, &mut fp);
         xp[j] = x[j] - d;
+        if !xp[j].is_finite() {
+            xp[j] = x[j];
+        }
         let dm = x[j] - xp[j];
         f(&xp, &mut fm);
         xp[j] = x[j];

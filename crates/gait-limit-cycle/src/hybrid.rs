@@ -22,7 +22,7 @@
 use nalgebra::DMatrix;
 use phs_core::ode::{Direction, Dopri5, EventFunctions, OdeSystem, SolverOptions, Stepper};
 
-use crate::error::{Error, Result, ensure_positive};
+use crate::error::{Error, Result, ensure_finite, ensure_positive};
 use crate::flow::{
     AsOde, Autonomous, OnState, Variational, central_difference_jacobian, step_to_event,
 };
@@ -201,9 +201,14 @@ impl StrideOutcome {
 ///
 /// (the stride ends at the reset, so the `f⁺` term of the full saltation matrix is absent).
 ///
+/// Bounded: the integrator stops after `opts.solver`'s step budget (default 10⁶ steps,
+/// [`StrideOptions::new`]) with a typed error.
+///
 /// # Errors
-/// [`Error::Ode`] for integrator failures; [`Error::Grazing`] if the reset guard is crossed
-/// tangentially while sensitivities are requested.
+/// [`Error::Ode`] for integrator failures (a non-finite `x0`, a non-finite right-hand side,
+/// guard or state, the step budget); [`Error::Grazing`] if the reset guard is crossed
+/// tangentially while sensitivities are requested; [`Error::NonFinite`] if the reset map
+/// gives a non-finite state or sensitivity.
 ///
 /// # Panics
 /// If `x0.len() != sys.dim()`.
@@ -259,9 +264,18 @@ fn finish<H: HybridSystem + ?Sized, S: OdeSystem, E: EventFunctions>(
             GuardAction::Reset => {
                 let mut xp = vec![0.0; n];
                 sys.reset(i, x, &mut xp);
+                // a singular impact (e.g. a hand-built walker with NaN or zero masses, or a
+                // reset whose momentum system is singular) gave NaN inside `Ok`
+                for &v in &xp {
+                    ensure_finite("post-reset state", v)?;
+                }
                 let sens = if sensitivity {
                     let phi = DMatrix::from_column_slice(n, n, &y[n..]);
-                    Some(saltation(sys, i, x)? * phi)
+                    let s = saltation(sys, i, x)? * phi;
+                    for &v in s.iter() {
+                        ensure_finite("stride sensitivity", v)?;
+                    }
+                    Some(s)
                 } else {
                     None
                 };
@@ -280,7 +294,10 @@ fn finish<H: HybridSystem + ?Sized, S: OdeSystem, E: EventFunctions>(
 /// `DR (I − f ∇gᵀ / (∇g·f))` at the pre-reset state `x` of guard `i`.
 ///
 /// # Errors
-/// [`Error::Grazing`] if `|∇g·f| ≤ 1e-12 ‖∇g‖ ‖f‖`.
+/// [`Error::Grazing`] if `|∇g·f| ≤ 1e-12 ‖∇g‖ ‖f‖` (or NaN).
+///
+/// # Panics
+/// If `x.len() != sys.dim()` (programmer error).
 pub fn saltation<H: HybridSystem + ?Sized>(sys: &H, i: usize, x: &[f64]) -> Result<DMatrix<f64>> {
     let n = x.len();
     let mut f = vec![0.0; n];
@@ -307,11 +324,21 @@ pub fn saltation<H: HybridSystem + ?Sized>(sys: &H, i: usize, x: &[f64]) -> Resu
 /// Samples `(t, x(t))` of a trajectory.
 pub type Samples = Vec<(f64, Vec<f64>)>;
 
+/// Largest number of samples [`stride_trajectory`] records: `⌈t_max/dt⌉ + 2` must not exceed
+/// 10⁶ (a plot needs a few hundred; `dt = 1e-300` looped forever at `next += dt`, and
+/// `dt = 1e-9` over `t_max = 20` would have allocated 2·10¹⁰ states).
+pub const MAX_TRAJECTORY_SAMPLES: usize = 1_000_000;
+
 /// Uniformly sampled trajectory of one stride (for plots): `(t, x(t))` every `dt` from the
 /// dense output, plus the state just before the reset; `None` if the stride failed.
 ///
 /// # Errors
-/// As [`simulate_stride`]; [`Error::NonPositive`] for `dt ≤ 0`.
+/// As [`simulate_stride`]; [`Error::NonPositive`] for `dt ≤ 0`; [`Error::InvalidCount`] if
+/// `t_max/dt` exceeds [`MAX_TRAJECTORY_SAMPLES`].
+///
+/// # Panics
+/// If `x0.len() != sys.dim()`.
+#[track_caller]
 pub fn stride_trajectory<H: HybridSystem + ?Sized>(
     sys: &H,
     x0: &[f64],
@@ -320,6 +347,17 @@ pub fn stride_trajectory<H: HybridSystem + ?Sized>(
 ) -> Result<Option<Samples>> {
     ensure_positive("dt", dt)?;
     let n = sys.dim();
+    assert_eq!(x0.len(), n, "state length must equal the system dimension");
+    let budget = (opts.t_max / dt).ceil() + 2.0;
+    if budget.is_nan() || budget > MAX_TRAJECTORY_SAMPLES as f64 {
+        return Err(Error::InvalidCount {
+            name: "trajectory samples",
+            // saturating float → integer conversion
+            count: budget as usize,
+            min: 1,
+            max: MAX_TRAJECTORY_SAMPLES,
+        });
+    }
     let ev = Guards(sys);
     let mut s = Dopri5::new(AsOde(sys), ev, 0.0, x0, opts.t_max, &opts.solver)?;
     let mut out = vec![(0.0, x0.to_vec())];

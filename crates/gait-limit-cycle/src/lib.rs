@@ -15,22 +15,29 @@ mod walkers;
 
 pub use analysis::{
     BasinCell, BasinCriterion, BasinGrid, Bifurcation, BifurcationKind, Branch, BranchPoint,
-    ContinuationOptions, DiagramColumn, StepDown, StepDownTrial, basin_cell, basin_of_attraction,
-    bifurcation_diagram, continue_branch, largest_disturbance, step_down_robustness,
-    step_down_trial,
+    ContinuationOptions, DiagramColumn, MAX_BASIN_CELLS, MAX_CONTINUATION_POINTS, StepDown,
+    StepDownTrial, basin_cell, basin_of_attraction, bifurcation_diagram, continue_branch,
+    largest_disturbance, step_down_robustness, step_down_trial,
 };
 pub use error::{Error, Result};
 pub use flow::{AsOde, Autonomous, central_difference_jacobian};
 pub use hybrid::{
-    FailureMode, GuardAction, HybridSystem, Samples, Stride, StrideOptions, StrideOutcome,
-    saltation, simulate_stride, stride_trajectory,
+    FailureMode, GuardAction, HybridSystem, MAX_TRAJECTORY_SAMPLES, Samples, Stride, StrideOptions,
+    StrideOutcome, saltation, simulate_stride, stride_trajectory,
 };
-pub use lienard_check::{ConditionCheck, LienardDomain, LienardReport, check_lienard};
-pub use limit_cycle::{CycleOptions, LimitCycle, Section, cycle_extremes, find_limit_cycle};
+pub use lienard_check::{
+    ConditionCheck, LienardDomain, LienardReport, MAX_LIENARD_INTERVALS, MAX_LIENARD_X,
+    check_lienard,
+};
+pub use limit_cycle::{
+    CycleOptions, LimitCycle, MAX_CYCLE_SAMPLES, Section, cycle_extremes, find_limit_cycle,
+};
 pub use oscillators::{
     DualFn, Lienard, OscillatorParams, Rayleigh, VanDerPol, rayleigh_to_van_der_pol_residual,
 };
-pub use passivity::{Adaptation, CriticalGain, CrossingKind, KYP_TOL, LurieOscillator, PassiveLti};
+pub use passivity::{
+    Adaptation, CriticalGain, CrossingKind, KYP_TOL, LurieOscillator, MAX_LTI_ENTRY, PassiveLti,
+};
 pub use phs_core::ode::Direction;
 pub use poincare::{
     FD_STEP, FixedPoint, FixedPointOptions, Iterated, JacobianMethod, MapOutcome, Periodicity,

@@ -15,32 +15,47 @@
 //! The checker can only give *sampled evidence* on the caller's domain [0, x_max]; it reports, for
 //! each condition, whether it held at every sample and, if not, the first abscissa where it failed.
 
-use crate::error::{Error, Result, ensure_positive};
+use crate::error::{Error, Result, ensure_finite, ensure_positive};
 use crate::oscillators::Lienard;
 
 /// Sampling domain and tolerances of the Liénard checker.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LienardDomain {
-    /// Right end of the domain x_max > 0 (the checks use [−x_max, x_max]).
-    pub x_max: f64,
-    /// Number of grid intervals on [0, x_max] (≥ 8, even numbers are used for Simpson).
-    pub intervals: usize,
-    /// Absolute tolerance on the symmetry identities and on "non-decreasing".
-    pub symmetry_tol: f64,
-    /// F(x_max) must exceed this for "F → ∞" to be accepted on the domain.
-    pub f_growth: f64,
+    x_max: f64,
+    intervals: usize,
+    symmetry_tol: f64,
+    f_growth: f64,
 }
+
+/// Largest `x_max` of a [`LienardDomain`]: 1e150 (the fine grid spans `2 x_max`, and
+/// `F(x)` sums products `h · f`; beyond this the grid overflowed to ∞ and the abscissae
+/// to NaN).
+pub const MAX_LIENARD_X: f64 = 1e150;
+
+/// Largest number of intervals of a [`LienardDomain`]: 10⁵ (the differentiability test
+/// evaluates `f`, `g` on `16 ×` as many points; `usize::MAX` overflowed that count).
+pub const MAX_LIENARD_INTERVALS: usize = 100_000;
 
 impl LienardDomain {
     /// Domain [−x_max, x_max] sampled with `intervals` intervals per half, symmetry tolerance 1e-12
     /// and growth threshold F(x_max) ≥ 1.
     ///
     /// # Errors
-    /// [`Error::NonPositive`] for x_max ≤ 0; [`Error::InvalidRange`] for fewer than 8 intervals.
+    /// [`Error::NonPositive`] for an `x_max` that is not finite and > 0;
+    /// [`Error::OutOfRange`] for `x_max` > [`MAX_LIENARD_X`]; [`Error::InvalidRange`] for
+    /// fewer than 8 or more than [`MAX_LIENARD_INTERVALS`] intervals.
     pub fn new(x_max: f64, intervals: usize) -> Result<Self> {
         ensure_positive("x_max", x_max)?;
-        if intervals < 8 {
+        if x_max > MAX_LIENARD_X {
+            return Err(Error::OutOfRange {
+                name: "x_max",
+                value: x_max,
+                min: 0.0,
+                max: MAX_LIENARD_X,
+            });
+        }
+        if !(8..=MAX_LIENARD_INTERVALS).contains(&intervals) {
             return Err(Error::InvalidRange {
                 name: "intervals",
                 min: 0.0,
@@ -54,6 +69,51 @@ impl LienardDomain {
             symmetry_tol: 1e-12,
             f_growth: 1.0,
         })
+    }
+
+    /// The same domain with absolute tolerance `tol` on the symmetry identities and on
+    /// "non-decreasing" (default 1e-12).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] / [`Error::OutOfRange`] for a `tol` that is not finite and ≥ 0.
+    pub fn with_symmetry_tol(mut self, tol: f64) -> Result<Self> {
+        ensure_finite("symmetry_tol", tol)?;
+        if tol < 0.0 {
+            return Err(Error::OutOfRange {
+                name: "symmetry_tol",
+                value: tol,
+                min: 0.0,
+                max: f64::INFINITY,
+            });
+        }
+        self.symmetry_tol = tol;
+        Ok(self)
+    }
+
+    /// The same domain with growth threshold `F(x_max) ≥ f_growth` for "F → ∞" (default 1).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for a non-finite threshold.
+    pub fn with_f_growth(mut self, f_growth: f64) -> Result<Self> {
+        self.f_growth = ensure_finite("f_growth", f_growth)?;
+        Ok(self)
+    }
+
+    /// Right end of the domain x_max > 0 (the checks use [−x_max, x_max]).
+    pub fn x_max(&self) -> f64 {
+        self.x_max
+    }
+    /// Number of grid intervals on [0, x_max] (≥ 8, even: Simpson's rule).
+    pub fn intervals(&self) -> usize {
+        self.intervals
+    }
+    /// Absolute tolerance on the symmetry identities and on "non-decreasing".
+    pub fn symmetry_tol(&self) -> f64 {
+        self.symmetry_tol
+    }
+    /// F(x_max) must reach this for "F → ∞" to be accepted on the domain.
+    pub fn f_growth(&self) -> f64 {
+        self.f_growth
     }
 }
 
@@ -112,6 +172,12 @@ impl LienardReport {
 }
 
 /// Checks the five Liénard conditions for `system` on `domain`.
+///
+/// Infallible and bounded (a fixed number of evaluations of `f`, `g`: `O(intervals)`, the
+/// bisection for `a` ≤ 200 steps). Outcome for hostile `f`, `g` (documented): a NaN or
+/// infinite value or derivative anywhere on the fine grid fails condition 1 at that
+/// abscissa; every reported abscissa (`fails_at`, `zero_a`) is finite, since a validated
+/// domain lies within ±[`MAX_LIENARD_X`].
 ///
 /// # Examples
 /// ```

@@ -20,7 +20,7 @@
 use nalgebra::{Complex, DMatrix, DVector};
 use phs_core::ode::{Direction, Dopri5, EventFn, Record, SolverOptions, solve};
 
-use crate::error::{Error, Result, ensure_positive};
+use crate::error::{Error, Result, ensure_finite, ensure_positive};
 use crate::flow::{AsOde, Autonomous, flow_for, step_to_event};
 
 /// A hyperplane section `nᵀ x = c` crossed in a given direction (of `nᵀ x − c`).
@@ -58,6 +58,9 @@ impl Section {
     }
 }
 
+/// Largest [`CycleOptions::samples`]: 10⁶ (`usize::MAX` samples aborted the allocation).
+pub const MAX_CYCLE_SAMPLES: usize = 1_000_000;
+
 /// Options of [`find_limit_cycle`].
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -72,7 +75,8 @@ pub struct CycleOptions {
     pub newton_tol: f64,
     /// Newton iteration budget, default 30.
     pub max_newton: usize,
-    /// Number of trajectory samples stored for plotting, default 400.
+    /// Number of trajectory samples stored for plotting, default 400 (at most
+    /// [`MAX_CYCLE_SAMPLES`]; 0 and 1 are raised to 2).
     pub samples: usize,
 }
 
@@ -164,10 +168,16 @@ pub(crate) fn next_crossing<A: Autonomous + ?Sized>(
 ///
 /// The Floquet multipliers are the eigenvalues of M (one equals 1, the flow direction).
 ///
+/// Bounded: `transient_crossings + 2` section returns of at most `max_return_time` each, at
+/// most `max_newton` Newton steps, each integration within the solver's step budget.
+///
 /// # Errors
-/// [`Error::NonPositive`] for bad options; [`Error::TrajectoryFailed`] if the section is not
-/// crossed within `max_return_time`; [`Error::NoConvergence`] / [`Error::Singular`] if Newton
-/// fails; [`Error::Ode`] for integrator failures.
+/// [`Error::NonPositive`] for bad options; [`Error::InvalidCount`] for more than
+/// [`MAX_CYCLE_SAMPLES`] samples; [`Error::NonFinite`] for a non-finite section (normal or
+/// offset); [`Error::TrajectoryFailed`] if the section is not crossed within
+/// `max_return_time`; [`Error::NoConvergence`] / [`Error::Singular`] if Newton fails (also
+/// for a NaN residual or a monodromy matrix whose eigenvalues do not converge);
+/// [`Error::Ode`] for integrator failures (a non-finite guess, a diverging trajectory).
 ///
 /// # Panics
 /// If `x_guess.len() != sys.dim()`.
@@ -201,6 +211,18 @@ pub fn find_limit_cycle<A: Autonomous + ?Sized>(
     );
     ensure_positive("max_return_time", opts.max_return_time)?;
     ensure_positive("newton_tol", opts.newton_tol)?;
+    if opts.samples > MAX_CYCLE_SAMPLES {
+        return Err(Error::InvalidCount {
+            name: "cycle samples",
+            count: opts.samples,
+            min: 2,
+            max: MAX_CYCLE_SAMPLES,
+        });
+    }
+    ensure_finite("section offset", section.offset)?;
+    for &v in section.normal.iter() {
+        ensure_finite("section normal", v)?;
+    }
     let tmax = opts.max_return_time;
     let (_, mut x) = next_crossing(sys, x_guess, section, tmax, &opts.solver)?;
     for _ in 0..opts.transient_crossings {
@@ -214,7 +236,7 @@ pub fn find_limit_cycle<A: Autonomous + ?Sized>(
         let (xe, phi) = flow_for(sys, &x, period, true, &opts.solver)?;
         let phi = phi.expect("variational requested");
         let r: Vec<f64> = xe.iter().zip(&x).map(|(a, b)| a - b).collect();
-        residual = r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        residual = crate::poincare::inf_norm_diff(&xe, &x);
         monodromy = phi;
         if residual <= opts.newton_tol {
             break;
@@ -264,8 +286,7 @@ pub fn find_limit_cycle<A: Autonomous + ?Sized>(
         &rec,
     )?;
     let trajectory = sol.iter().map(|(t, s)| (t, s.to_vec())).collect();
-    let mut multipliers: Vec<Complex<f64>> =
-        monodromy.complex_eigenvalues().iter().copied().collect();
+    let mut multipliers: Vec<Complex<f64>> = crate::flow::eigenvalues(&monodromy)?;
     multipliers.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(b.im.total_cmp(&a.im)));
     Ok(LimitCycle {
         period,

@@ -229,7 +229,9 @@ impl Autonomous for Lienard {
 /// `2 μ ẋ² ẏ`-like and does not vanish.
 ///
 /// # Errors
-/// [`crate::Error::NonFinite`] if a state entry is not finite.
+/// [`crate::Error::NonFinite`] if a state entry or `scale` is not finite, or if the residual
+/// overflows (states or parameters whose cubes exceed `f64::MAX`: ∞ − ∞ was NaN inside
+/// `Ok`).
 pub fn rayleigh_to_van_der_pol_residual(
     rayleigh: &Rayleigh,
     state: [f64; 2],
@@ -237,6 +239,7 @@ pub fn rayleigh_to_van_der_pol_residual(
 ) -> Result<f64> {
     ensure_finite("x", state[0])?;
     ensure_finite("xdot", state[1])?;
+    ensure_finite("scale", scale)?;
     let (mu, k) = (rayleigh.p.mu, rayleigh.p.k);
     let (x, v) = (state[0], state[1]);
     let a = -mu * (v * v - 1.0) * v - k * x; // ẍ
@@ -244,5 +247,8 @@ pub fn rayleigh_to_van_der_pol_residual(
     let y = scale * v;
     let yd = scale * a;
     let ydd = scale * jerk;
-    Ok(ydd + mu * (y * y - 1.0) * yd + k * y)
+    ensure_finite(
+        "Rayleigh → Van der Pol residual",
+        ydd + mu * (y * y - 1.0) * yd + k * y,
+    )
 }

@@ -24,6 +24,33 @@ use crate::oscillators::DualFn;
 /// data (1e-10).
 pub const KYP_TOL: f64 = 1e-10;
 
+/// Bisection budget of [`LurieOscillator::critical_gain`] (halving `f64::MAX` to the
+/// smallest subnormal takes < 2100 steps: never the binding bound, only a guard).
+const MAX_GAIN_BISECTIONS: usize = 2_100;
+
+/// Largest magnitude of an entry of [`PassiveLti`]'s matrices: 1e150, so that every product
+/// of the KYP test (`AᵀP`, `PB`, the squared scale) stays below `f64::MAX` for any
+/// dimension that fits in memory.
+pub const MAX_LTI_ENTRY: f64 = 1e150;
+
+/// Eigenvalues of a symmetric matrix with a bounded iteration (nalgebra's
+/// `symmetric_eigenvalues` iterates without a bound).
+fn symmetric_eigenvalues(m: DMatrix<f64>) -> Result<DVector<f64>> {
+    let e = nalgebra::SymmetricEigen::try_new(m, f64::EPSILON, crate::flow::EIGEN_MAX_ITERATIONS)
+        .ok_or(Error::NoConvergence {
+        what: "symmetric eigenvalues (KYP test)",
+        iterations: crate::flow::EIGEN_MAX_ITERATIONS,
+        residual: f64::NAN,
+    })?;
+    if let Some(&v) = e.eigenvalues.iter().find(|v| !v.is_finite()) {
+        return Err(Error::NonFinite {
+            name: "eigenvalue (KYP test)",
+            value: v,
+        });
+    }
+    Ok(e.eigenvalues)
+}
+
 /// A passive single-input single-output LTI system `(A, B, C)` with a quadratic storage
 /// `S = ½ xᵀ P x` certified by the KYP conditions.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,9 +66,13 @@ impl PassiveLti {
     /// Checked system.
     ///
     /// # Errors
-    /// [`Error::NonFinite`] for non-finite entries; [`Error::NotPassive`] if `P` is not
-    /// symmetric positive definite, `AᵀP + PA` has an eigenvalue > `KYP_TOL·scale`, or
-    /// `PB ≠ C`.
+    /// [`Error::InvalidCount`] for an empty system (n = 0); [`Error::NonFinite`] for
+    /// non-finite entries; [`Error::OutOfRange`] for an entry beyond ±[`MAX_LTI_ENTRY`]
+    /// (the products `AᵀP`, `(1 + max|·|)²` of the KYP test overflowed to ∞ or NaN, which
+    /// passed every `defect > tolerance` comparison: such systems were accepted as passive);
+    /// [`Error::NotPassive`] if `P` is not symmetric positive definite, `AᵀP + PA` has an
+    /// eigenvalue > `KYP_TOL·scale`, or `PB ≠ C`; [`Error::NoConvergence`] if a symmetric
+    /// eigenvalue iteration exceeds its bound.
     ///
     /// # Panics
     /// If the dimensions of `a` (n × n), `b`, `c` (n), `p` (n × n) disagree.
@@ -49,8 +80,24 @@ impl PassiveLti {
     pub fn new(a: DMatrix<f64>, b: DVector<f64>, c: DVector<f64>, p: DMatrix<f64>) -> Result<Self> {
         let n = a.nrows();
         assert!(a.is_square() && p.shape() == (n, n) && b.len() == n && c.len() == n);
+        if n == 0 {
+            return Err(Error::InvalidCount {
+                name: "state dimension",
+                count: 0,
+                min: 1,
+                max: usize::MAX,
+            });
+        }
         for v in a.iter().chain(b.iter()).chain(c.iter()).chain(p.iter()) {
             ensure_finite("state-space entry", *v)?;
+            if v.abs() > MAX_LTI_ENTRY {
+                return Err(Error::OutOfRange {
+                    name: "state-space entry",
+                    value: *v,
+                    min: -MAX_LTI_ENTRY,
+                    max: MAX_LTI_ENTRY,
+                });
+            }
         }
         let scale = 1.0 + a.amax().max(p.amax()).max(b.amax()).max(c.amax());
         let asym = (&p - p.transpose()).amax();
@@ -60,7 +107,7 @@ impl PassiveLti {
                 defect: asym,
             });
         }
-        let pmin = p.clone().symmetric_eigenvalues().min();
+        let pmin = symmetric_eigenvalues(p.clone())?.min();
         if pmin <= 0.0 {
             return Err(Error::NotPassive {
                 condition: "P ≻ 0",
@@ -68,7 +115,7 @@ impl PassiveLti {
             });
         }
         let q = a.transpose() * &p + &p * &a;
-        let qmax = q.symmetric_eigenvalues().max();
+        let qmax = symmetric_eigenvalues(q)?.max();
         if qmax > KYP_TOL * scale * scale {
             return Err(Error::NotPassive {
                 condition: "AᵀP + PA ⪯ 0",
@@ -284,44 +331,63 @@ impl LurieOscillator {
     /// The smallest k in `(0, k_max]` at which `A_k` has an eigenvalue on the imaginary axis
     /// (scan of `samples` gains, then bisection to 1e-12), with its kind.
     ///
+    /// Bounded: `samples` eigenvalue problems, then a bisection that stops at 1e-12, when the
+    /// midpoint no longer moves (for `k* > 1e4` the spacing of f64 exceeds 1e-12 and the
+    /// loop never ended), or after 2100 halvings; every eigenvalue problem has a bounded
+    /// Schur iteration.
+    ///
     /// # Errors
-    /// [`Error::NoCrossing`] if none; [`Error::NonPositive`] for `k_max ≤ 0`.
+    /// [`Error::NoCrossing`] if none; [`Error::NonPositive`] for a `k_max` that is not
+    /// finite and > 0; [`Error::NonFinite`] if `φ'(0)` or a closed-loop matrix is not finite
+    /// (gains whose products with `B Cᵀ` overflow); [`Error::NoConvergence`] if an eigenvalue
+    /// iteration exceeds its bound.
     pub fn critical_gain(&self, k_max: f64, samples: usize) -> Result<CriticalGain> {
         ensure_positive("k_max", k_max)?;
-        let dphi0 = self.phi(0.0).1;
-        let alpha = |k: f64| -> (f64, f64) {
-            let ev = self.g.closed_loop_matrix(k - dphi0).complex_eigenvalues();
-            ev.iter()
+        let dphi0 = ensure_finite("phi'(0)", self.phi(0.0).1)?;
+        let alpha = |k: f64| -> Result<(f64, f64)> {
+            let ev = crate::flow::eigenvalues(&self.g.closed_loop_matrix(k - dphi0))?;
+            Ok(ev
+                .iter()
                 .map(|z| (z.re, z.im.abs()))
                 .fold(
                     (f64::NEG_INFINITY, 0.0),
                     |m, v| if v.0 > m.0 { v } else { m },
-                )
+                ))
         };
         let samples = samples.max(2);
         let mut lo = 0.0;
         let mut hi = None;
         for i in 1..=samples {
-            let k = k_max * i as f64 / samples as f64;
-            if alpha(k).0 >= 0.0 {
+            let mut k = k_max * i as f64 / samples as f64;
+            if !k.is_finite() {
+                // k_max near f64::MAX: k_max · i overflowed
+                k = k_max * (i as f64 / samples as f64);
+            }
+            if alpha(k)?.0 >= 0.0 {
                 hi = Some(k);
                 break;
             }
             lo = k;
         }
         let mut hi = hi.ok_or(Error::NoCrossing { k_max })?;
-        while hi - lo > 1e-12 {
+        for _ in 0..MAX_GAIN_BISECTIONS {
             let mid = 0.5 * (lo + hi);
-            if alpha(mid).0 >= 0.0 {
+            if hi - lo <= 1e-12 || mid <= lo || mid >= hi {
+                break;
+            }
+            if alpha(mid)?.0 >= 0.0 {
                 hi = mid;
             } else {
                 lo = mid;
             }
         }
         let k_star = 0.5 * (lo + hi);
-        let (_, omega) = alpha(k_star);
+        let (_, omega) = alpha(k_star)?;
         let dk = 1e-6;
-        let speed = (alpha(k_star + dk).0 - alpha(k_star - dk).0) / (2.0 * dk);
+        let speed = ensure_finite(
+            "crossing speed",
+            (alpha(k_star + dk)?.0 - alpha(k_star - dk)?.0) / (2.0 * dk),
+        )?;
         let kind = if omega > 1e-6 {
             CrossingKind::Hopf
         } else {

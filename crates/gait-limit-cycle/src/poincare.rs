@@ -21,7 +21,7 @@
 
 use nalgebra::{Complex, DMatrix, DVector};
 
-use crate::error::{Error, Result, ensure_positive};
+use crate::error::{Error, Result, ensure_finite, ensure_positive};
 use crate::flow::central_difference_jacobian;
 use crate::hybrid::{FailureMode, HybridSystem, StrideOptions, StrideOutcome, simulate_stride};
 
@@ -79,7 +79,12 @@ pub trait PoincareMap: Sync {
     /// Central-difference Jacobian with steps `h_j = rel_step · max(|z_j|, 1)`.
     ///
     /// # Errors
-    /// [`Error::TrajectoryFailed`] if a perturbed stride fails; integrator errors.
+    /// [`Error::NonPositive`] for a bad `rel_step`; [`Error::TrajectoryFailed`] if a perturbed
+    /// stride fails; [`Error::NonFinite`] for a non-finite step (`z_j` near `f64::MAX`) or
+    /// entry; integrator errors.
+    ///
+    /// # Panics
+    /// If `z.len() != self.dim()` (programmer error).
     fn jacobian_fd(&self, z: &[f64], rel_step: f64) -> Result<DMatrix<f64>> {
         ensure_positive("rel_step", rel_step)?;
         let r = self.dim();
@@ -87,13 +92,17 @@ pub trait PoincareMap: Sync {
         let mut zp = z.to_vec();
         for j in 0..r {
             let h = rel_step * z[j].abs().max(1.0);
+            ensure_finite("finite-difference step", 2.0 * h)?;
             zp[j] = z[j] + h;
             let a = image(self, &zp)?;
             zp[j] = z[j] - h;
             let b = image(self, &zp)?;
             zp[j] = z[j];
             for i in 0..r {
-                jac[(i, j)] = (a[i] - b[i]) / (2.0 * h);
+                jac[(i, j)] = ensure_finite(
+                    "finite-difference Jacobian entry",
+                    (a[i] - b[i]) / (2.0 * h),
+                )?;
             }
         }
         Ok(jac)
@@ -164,7 +173,7 @@ impl<W: HybridSystem + SectionChart> PoincareMap for StrideMap<W> {
 pub struct Iterated<'a, M: ?Sized> {
     /// The map.
     pub map: &'a M,
-    /// Number of iterations p ≥ 1.
+    /// Number of iterations p ≥ 1 (`p = 0` is applied as `p = 1`: documented outcome).
     pub p: usize,
 }
 
@@ -296,15 +305,30 @@ impl FixedPoint {
 
 /// Eigenvalues of a square matrix sorted by decreasing modulus (ties: larger imaginary part
 /// first, so conjugate pairs come out in a fixed order).
+///
+/// Infallible; documented outcome for hostile input: a matrix with a non-finite entry, or one
+/// whose Schur iteration does not converge within a bounded budget (10 000 iterations;
+/// nalgebra's own `complex_eigenvalues` has no bound and could spin forever on NaN
+/// entries), gives `n` NaN eigenvalues. [`find_fixed_point`] turns that into a typed error.
+///
+/// # Panics
+/// If `m` is not square (programmer error).
+#[track_caller]
 pub fn sorted_eigenvalues(m: &DMatrix<f64>) -> Vec<Complex<f64>> {
-    let mut e: Vec<Complex<f64>> = m.complex_eigenvalues().iter().copied().collect();
+    assert!(m.is_square(), "eigenvalues of a non-square matrix");
+    try_sorted_eigenvalues(m).unwrap_or_else(|_| vec![Complex::new(f64::NAN, f64::NAN); m.nrows()])
+}
+
+/// [`sorted_eigenvalues`] with a typed error instead of NaN eigenvalues.
+pub(crate) fn try_sorted_eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>> {
+    let mut e = crate::flow::eigenvalues(m)?;
     e.sort_by(|a, b| {
         b.norm()
             .total_cmp(&a.norm())
             .then(b.re.total_cmp(&a.re))
             .then(b.im.total_cmp(&a.im))
     });
-    e
+    Ok(e)
 }
 
 fn map_jacobian<M: PoincareMap + ?Sized>(
@@ -329,10 +353,13 @@ fn map_jacobian<M: PoincareMap + ?Sized>(
     }
 }
 
-fn inf_norm_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
+/// `‖a − b‖∞`, NaN if any difference is NaN (`f64::max` alone ignores NaN, which let a
+/// residual with a NaN component look converged).
+pub(crate) fn inf_norm_diff(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).fold(0.0_f64, |m, (x, y)| {
+        let d = (x - y).abs();
+        if d.is_nan() { d } else { m.max(d) }
+    })
 }
 
 /// Fixed point of `map` from `seed` by safeguarded Newton.
@@ -342,9 +369,15 @@ fn inf_norm_diff(a: &[f64], b: &[f64]) -> f64 {
 /// iterations `z ← S(z)` are tried (they converge only to a stable fixed point) and Newton
 /// resumes from there.
 ///
+/// Every loop is bounded: at most `max_newton` Newton steps, `max_halvings + 1` trial points
+/// per step, one fallback of `fallback_iterations` map iterations, `pre_iterations` before.
+///
 /// # Errors
-/// [`Error::TrajectoryFailed`] if the stride from the seed fails; [`Error::NoConvergence`];
-/// [`Error::Singular`] if `DS − I` is singular (a fold); integrator errors.
+/// [`Error::NonPositive`] for a `tol` that is not finite and > 0; [`Error::TrajectoryFailed`]
+/// if the stride from the seed fails; [`Error::NoConvergence`] (also for a residual that is
+/// NaN); [`Error::Singular`] if `DS − I` is singular (a fold); [`Error::NonFinite`] for a
+/// non-finite Jacobian at the converged point; integrator errors (a non-finite seed is
+/// [`Error::Ode`]).
 ///
 /// # Panics
 /// If `seed.len() != map.dim()`.
@@ -370,20 +403,24 @@ pub fn find_fixed_point<M: PoincareMap + ?Sized>(
         let (zn, duration, jac) = map_jacobian(map, &z, opts.jacobian)?;
         let res = inf_norm_diff(&zn, &z);
         let iterations = it;
-        let converged = move |z: Vec<f64>, jac: DMatrix<f64>| {
-            // Jacobian at the converged point (from the last evaluation, at z).
-            let eigenvalues = sorted_eigenvalues(&jac);
-            FixedPoint {
+        let converged = move |z: Vec<f64>, jac: DMatrix<f64>| -> Result<FixedPoint> {
+            // Jacobian at the converged point (from the last evaluation, at z); a non-finite
+            // Jacobian or return time is a typed error, never NaN inside `Ok`
+            ensure_finite("return time", duration)?;
+            let eigenvalues = try_sorted_eigenvalues(&jac)?;
+            Ok(FixedPoint {
                 z,
                 duration,
                 jacobian: jac,
                 eigenvalues,
                 residual: res,
                 iterations,
-            }
+            })
         };
-        if res <= opts.tol {
-            return Ok(converged(z, jac));
+        // `res` is finite here or NaN/∞ never counts as converged (a tol near f64::MAX made
+        // 10·tol = ∞ accept an infinite residual)
+        if res.is_finite() && res <= opts.tol {
+            return converged(z, jac);
         }
         if it >= opts.max_newton {
             return Err(Error::NoConvergence {
@@ -417,7 +454,7 @@ pub fn find_fixed_point<M: PoincareMap + ?Sized>(
         }
         match accepted {
             Some(t) => z = t,
-            None if res <= 10.0 * opts.tol => return Ok(converged(z, jac)),
+            None if res.is_finite() && res <= 10.0 * opts.tol => return converged(z, jac),
             None if !fallback_used => {
                 fallback_used = true;
                 let mut cur = z.clone();
@@ -469,7 +506,8 @@ pub enum Periodicity {
 /// smallest period `p ≤ max_period` with `‖z_{k+p} − z_k‖∞ ≤ tol` for all recorded k.
 ///
 /// # Errors
-/// Integrator errors.
+/// [`Error::NonFinite`] / [`Error::OutOfRange`] for a `tol` that is not finite and ≥ 0;
+/// [`Error::InvalidCount`] if `transient + record` overflows `usize`; integrator errors.
 pub fn detect_period<M: PoincareMap + ?Sized>(
     map: &M,
     z0: &[f64],
@@ -478,9 +516,26 @@ pub fn detect_period<M: PoincareMap + ?Sized>(
     max_period: usize,
     tol: f64,
 ) -> Result<Periodicity> {
+    ensure_finite("tol", tol)?;
+    if tol < 0.0 {
+        return Err(Error::OutOfRange {
+            name: "tol",
+            value: tol,
+            min: 0.0,
+            max: f64::INFINITY,
+        });
+    }
+    let total = transient.checked_add(record).ok_or(Error::InvalidCount {
+        name: "transient + record iterations",
+        count: usize::MAX,
+        min: 0,
+        max: usize::MAX,
+    })?;
     let mut z = z0.to_vec();
-    let mut pts = Vec::with_capacity(record);
-    for k in 0..transient + record {
+    // grows with the iterates actually recorded (`with_capacity(record)` aborted on
+    // `record = usize::MAX` before the first stride)
+    let mut pts = Vec::new();
+    for k in 0..total {
         match map.apply(&z, false)? {
             MapOutcome::Step { z: n, .. } => z = n,
             MapOutcome::Failed { mode } => return Ok(Periodicity::Failed { steps: k, mode }),

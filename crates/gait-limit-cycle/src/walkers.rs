@@ -289,8 +289,9 @@ impl CompassParams {
     /// Checked parameters.
     ///
     /// # Errors
-    /// [`crate::Error::NonPositive`] for non-positive masses, leg length or gravity;
-    /// [`crate::Error::OutOfRange`] for `r ∉ [0, L)` or `γ ∉ (−π/2, π/2)`.
+    /// [`crate::Error::NonPositive`] for non-positive (or non-finite) masses, leg length or
+    /// gravity; [`crate::Error::OutOfRange`] for `r ∉ [0, L)` or `γ ∉ (−π/2, π/2)`;
+    /// [`crate::Error::NonFinite`] if the time scale `√(g/L)` overflows.
     pub fn new(
         hip_mass: f64,
         foot_mass: f64,
@@ -305,6 +306,9 @@ impl CompassParams {
         ensure_positive("gravity", gravity)?;
         ensure_in_open("foot_radius", foot_radius, -f64::MIN_POSITIVE, leg_length)?;
         slope(slope_rad)?;
+        // the time scale √(g/L) of the seed and of the dimensionless walker: a leg of
+        // 1e-308 m with g = 9.81 overflowed it to ∞ (an infinite seed inside `Ok`)
+        crate::error::ensure_finite("natural frequency sqrt(g/L)", (gravity / leg_length).sqrt())?;
         Ok(Self {
             hip_mass,
             foot_mass,
@@ -378,6 +382,12 @@ fn cross(a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
 
 impl CompassWalker {
     /// Walker with parameters `p`.
+    ///
+    /// `p` should come from [`CompassParams::new`]; its fields are public, and a hand-built
+    /// `CompassParams` that violates those checks (a zero or NaN mass, say) is not rejected
+    /// here. Documented outcome: its strides end in typed errors (the integrator rejects the
+    /// non-finite right-hand side of a singular mass matrix; [`crate::simulate_stride`]
+    /// rejects a non-finite post-impact state), never in NaN inside `Ok`.
     pub fn new(p: CompassParams) -> Self {
         Self {
             p,

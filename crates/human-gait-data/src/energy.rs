@@ -25,6 +25,15 @@ pub enum PowerSign {
 /// `∫ₐᵇ max(±y, 0) dx` of the piecewise-linear interpolant of `(x, y)`, with `[a, b]` clipped to
 /// `[x₀, xₙ]`; 0 if `b ≤ a`.
 ///
+/// Infallible; its outcome for hostile input (`docs/reliability.md`): fewer than 2 samples
+/// give 0; a NaN bound is ignored (`f64::max`/`min` semantics: the integral runs to the end of
+/// the data); for strictly increasing finite `x` with a finite span and finite `y` the result
+/// is ≥ 0 and never NaN (+∞ only when the area exceeds `f64::MAX`); a non-increasing `x`
+/// gives a meaningless number (validated records never have one).
+///
+/// # Panics
+/// If `x` and `y` have different lengths (programmer error).
+///
 /// # Examples
 /// ```
 /// use human_gait_data::{PowerSign, integrate_signed};
@@ -55,10 +64,12 @@ pub fn integrate_signed(x: &[f64], y: &[f64], a: f64, b: f64, sign: PowerSign) -
     let seg = |x0: f64, y0: f64, x1: f64, y1: f64| -> f64 {
         let h = x1 - x0;
         match (y0 >= 0.0, y1 >= 0.0) {
-            (true, true) => 0.5 * h * (y0 + y1),
+            // `h · (y0/2 + y1/2)` rounds exactly as `h/2 · (y0 + y1)` but cannot overflow in
+            // the sum (y0 = y1 = f64::MAX gave ∞ · 0.5 h, and 0 · ∞ = NaN for h = 0)
+            (true, true) => h * (0.5 * y0 + 0.5 * y1),
             (false, false) => 0.0,
-            (true, false) => 0.5 * h * y0 * y0 / (y0 - y1),
-            (false, true) => 0.5 * h * y1 * y1 / (y1 - y0),
+            (true, false) => crossing_area(h, y0, y1),
+            (false, true) => crossing_area(h, y1, y0),
         }
     };
     let mut total = 0.0;
@@ -77,6 +88,19 @@ pub fn integrate_signed(x: &[f64], y: &[f64], a: f64, b: f64, sign: PowerSign) -
         yl = yi;
     }
     total + seg(xl, yl, b, at(b))
+}
+
+/// Area `h y₊² / (2 (y₊ − y₋))` of the positive triangle of a segment whose end values
+/// `y₊ ≥ 0 > y₋` straddle zero. For ordinary values this is the plain formula (bitwise as
+/// before); where `y₊²` or `y₊ − y₋` overflow (|y| near `f64::MAX`, which made the result
+/// ∞/∞ = NaN) the zero-crossing fraction `y₊/(y₊ − y₋) ∈ [0, 1]` is formed from halved values.
+fn crossing_area(h: f64, yp: f64, ym: f64) -> f64 {
+    let a = 0.5 * h * yp * yp / (yp - ym);
+    if a.is_finite() {
+        return a;
+    }
+    let frac = (0.5 * yp) / (0.5 * yp - 0.5 * ym);
+    0.5 * h * yp * frac
 }
 
 /// A phase window `[from, to]` in % of cycle.
@@ -197,11 +221,12 @@ pub struct PhaseEnergies {
 }
 
 impl PhaseEnergies {
-    /// `G / (A1 + A2 + A3)`: 1 is a complete balance.
+    /// `G / (A1 + A2 + A3)`: 1 is a complete balance (+∞ or NaN when no energy is
+    /// absorbed: IEEE division, documented outcome).
     pub fn balance_ratio(&self) -> f64 {
         self.g_j_per_kg / (self.a1_j_per_kg + self.a2_j_per_kg + self.a3_j_per_kg)
     }
-    /// `G / (knee + ankle generation over the stride)`.
+    /// `G / (knee + ankle generation over the stride)` (NaN when nothing is generated).
     pub fn g_share_of_generation(&self) -> f64 {
         self.g_j_per_kg / (self.knee_generated_j_per_kg + self.ankle_generated_j_per_kg)
     }
@@ -210,11 +235,18 @@ impl PhaseEnergies {
 /// Energy `T/100 ∫ max(±P, 0) d%` of `joint` over `w` (J/kg).
 ///
 /// # Errors
-/// [`Error::MissingQuantity`] if the record has no power of that joint.
+/// [`Error::MissingQuantity`] if the record has no power of that joint;
+/// [`Error::NonFinite`] for a non-finite window bound, or an energy that overflows (powers
+/// and stride time whose product exceeds `f64::MAX`).
 pub fn window_energy(cycle: &CycleRecord, joint: Joint, w: Window, sign: PowerSign) -> Result<f64> {
+    ensure_finite("window start (%)", w.from_pct)?;
+    ensure_finite("window end (%)", w.to_pct)?;
     let p = cycle.joint(joint).powers()?;
-    Ok(cycle.stride_time_s() / 100.0
-        * integrate_signed(cycle.percent(), p, w.from_pct, w.to_pct, sign))
+    ensure_finite(
+        "window energy (J/kg)",
+        cycle.stride_time_s() / 100.0
+            * integrate_signed(cycle.percent(), p, w.from_pct, w.to_pct, sign),
+    )
 }
 
 /// The energies of Figure 1.1 for `windows`; the knee stance energies use `[0, push-off]`

@@ -168,7 +168,8 @@ pub fn grf_onset(grf: &[f64], at: usize, window: usize, threshold: f64) -> Optio
         // a contact that started at the first sample has no visible onset
         return (i > 0).then_some(i);
     }
-    (at..(at + window + 1).min(n)).find(|&i| grf[i] > threshold)
+    // saturating: `window = usize::MAX` overflowed (a panic in debug builds)
+    (at..at.saturating_add(window).saturating_add(1).min(n)).find(|&i| grf[i] > threshold)
 }
 
 /// Heel-off: first sample after which the heel stays above its foot-flat level + `rise` until
@@ -182,7 +183,8 @@ pub fn grf_onset(grf: &[f64], at: usize, window: usize, threshold: f64) -> Optio
 /// assert_eq!(human_gait_data::heel_off(&y, 0, 10, 0.01), Some(7));
 /// ```
 pub fn heel_off(heel_y_m: &[f64], heel_strike: usize, toe_off: usize, rise: f64) -> Option<usize> {
-    if toe_off <= heel_strike + 2 || toe_off > heel_y_m.len() {
+    // saturating: `heel_strike = usize::MAX` overflowed (a panic in debug builds)
+    if toe_off <= heel_strike.saturating_add(2) || toe_off > heel_y_m.len() {
         return None;
     }
     let half = heel_strike + (toe_off - heel_strike) / 2;
@@ -195,13 +197,19 @@ pub fn heel_off(heel_y_m: &[f64], heel_strike: usize, toe_off: usize, rise: f64)
     (last_low + 1 < toe_off).then_some(last_low + 1)
 }
 
-/// Toe-off cross-check: the minimum of `toe_x − hip_x` in `from..to`.
+/// Toe-off cross-check: the minimum of `toe_x − hip_x` in `from..to` (clipped to the data;
+/// `None` for an empty range).
+///
+/// # Panics
+/// If the slices have different lengths (programmer error).
+#[track_caller]
 pub fn toe_behind_hip_min(
     hip_x_m: &[f64],
     toe_x_m: &[f64],
     from: usize,
     to: usize,
 ) -> Option<usize> {
+    assert_eq!(hip_x_m.len(), toe_x_m.len(), "one value per sample");
     (from..to.min(toe_x_m.len()))
         .min_by(|&a, &b| (toe_x_m[a] - hip_x_m[a]).total_cmp(&(toe_x_m[b] - hip_x_m[b])))
 }
@@ -264,6 +272,13 @@ pub fn detect_stride(s: &FootSignals<'_>, cfg: &EventDetection) -> Result<Detect
 /// First % of cycle at which `grf` (sampled at `percent`) falls to `threshold` or below after
 /// `after_pct`, by linear interpolation between samples (toe-off of cycle-averaged data).
 ///
+/// For a finite % axis within `f64` range and any finite `grf` values (including
+/// ±`f64::MAX`) a returned crossing is finite and lies between two samples; non-finite
+/// samples and a NaN threshold never take part in a crossing.
+///
+/// # Panics
+/// If the slices have different lengths (programmer error).
+///
 /// # Examples
 /// ```
 /// let pct = [0.0, 20.0, 40.0, 60.0, 80.0];
@@ -282,7 +297,15 @@ pub fn grf_crossing_pct(
     assert_eq!(percent.len(), grf.len());
     (1..percent.len()).find_map(|i| {
         let (a, b) = (grf[i - 1], grf[i]);
-        (percent[i] > after_pct && a > threshold && b <= threshold)
-            .then(|| percent[i - 1] + (a - threshold) / (a - b) * (percent[i] - percent[i - 1]))
+        let finite = a.is_finite() && b.is_finite();
+        (finite && percent[i] > after_pct && a > threshold && b <= threshold).then(|| {
+            let mut frac = (a - threshold) / (a - b);
+            if !frac.is_finite() {
+                // a − b or a − threshold overflowed (values near ±f64::MAX: ∞/∞ = NaN);
+                // halved values give the same fraction in [0, 1]
+                frac = (0.5 * a - 0.5 * threshold) / (0.5 * a - 0.5 * b);
+            }
+            percent[i - 1] + frac * (percent[i] - percent[i - 1])
+        })
     })
 }

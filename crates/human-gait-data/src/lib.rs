@@ -26,7 +26,8 @@ pub use events::{
     grf_onset, heel_off, heel_strikes, toe_behind_hip_min,
 };
 pub use record::{
-    CycleRecord, GaitEvents, GaitRecord, Joint, JointSeries, derivative, joint_power,
+    CycleRecord, GaitEvents, GaitRecord, Joint, JointSeries, MAX_RESAMPLE_POINTS, derivative,
+    joint_power,
 };
 pub use schema::{CsvMeta, STANDARD_GRAVITY, read_cycle_csv, read_time_csv, write_cycle_csv};
 pub use stiffness::{FitMethod, LinearFit, MIN_ANGLE_SPREAD_RAD, fit_linear};

@@ -127,6 +127,10 @@ fn check_increasing(name: &'static str, v: &[f64]) -> Result<()> {
     Ok(())
 }
 
+/// Largest number of points of [`GaitRecord::resample_cycle`]: 10⁷ (0.00001 % of the cycle,
+/// far below any motion-capture resolution; ≈ 0.5 GB for a record with every series).
+pub const MAX_RESAMPLE_POINTS: usize = 10_000_000;
+
 /// Gait events of one stride (s, on the record's time axis).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -162,8 +166,9 @@ impl GaitRecord {
     /// # Errors
     /// [`Error::NonPositive`] for the mass, [`Error::TooFewSamples`] (< 2 samples),
     /// [`Error::NotIncreasing`] for the time axis, [`Error::LengthMismatch`] /
-    /// [`Error::NonFinite`] for the series, [`Error::EventOutOfOrder`] if the heel strikes are not
-    /// inside the record in order or toe-off/push-off lie outside the stride.
+    /// [`Error::NonFinite`] for the series (and for a stride time that overflows),
+    /// [`Error::EventOutOfOrder`] if the heel strikes are not inside the record in order or
+    /// toe-off/push-off lie outside the stride.
     ///
     /// # Examples
     /// ```
@@ -208,6 +213,8 @@ impl GaitRecord {
                 max_s: t1,
             });
         }
+        // a span from −1e308 s to 1e308 s is increasing and finite, its length is not
+        ensure_finite("stride time (s)", hs2 - hs)?;
         if let Some(t) = events.toe_off_s {
             check_event("toe-off", t, hs, hs2)?;
         }
@@ -262,7 +269,8 @@ impl GaitRecord {
     pub fn stride_time_s(&self) -> f64 {
         self.events.next_heel_strike_s - self.events.heel_strike_s
     }
-    /// Cadence in steps per minute (two steps per stride): `120 / T`.
+    /// Cadence in steps per minute (two steps per stride): `120 / T` (+∞ for a stride time
+    /// below 120/`f64::MAX` s: IEEE division, documented outcome).
     pub fn cadence_steps_per_min(&self) -> f64 {
         120.0 / self.stride_time_s()
     }
@@ -275,13 +283,22 @@ impl GaitRecord {
     /// linear interpolation in time, keeping the real stride time.
     ///
     /// # Errors
-    /// [`Error::TooFewSamples`] if `n < 3`.
+    /// [`Error::TooFewSamples`] if `n < 3`, [`Error::OutOfRange`] if `n` exceeds
+    /// [`MAX_RESAMPLE_POINTS`] (the allocation of `usize::MAX` points aborted the process).
     pub fn resample_cycle(&self, n: usize) -> Result<CycleRecord> {
         if n < 3 {
             return Err(Error::TooFewSamples {
                 name: "resample points",
                 needed: 3,
                 got: n,
+            });
+        }
+        if n > MAX_RESAMPLE_POINTS {
+            return Err(Error::OutOfRange {
+                name: "resample points",
+                value: n as f64,
+                min: 3.0,
+                max: MAX_RESAMPLE_POINTS as f64,
             });
         }
         let t_hs = self.events.heel_strike_s;
@@ -519,6 +536,12 @@ pub(crate) fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
 
 /// Joint power `P = −M dθ/dt` (W/kg) from moments and angular velocities, sample by sample.
 ///
+/// Infallible: a product beyond `f64::MAX` is ±∞, non-finite input propagates (documented
+/// outcome; [`GaitRecord::new`] rejects such series).
+///
+/// # Panics
+/// If the slices have different lengths (programmer error).
+///
 /// # Examples
 /// ```
 /// // a flexing knee (dθ/dt > 0) under an extensor moment absorbs energy
@@ -539,7 +562,9 @@ pub fn joint_power(moment_n_m_per_kg: &[f64], angular_velocity_rad_s: &[f64]) ->
 /// (central inside, one-sided at the ends).
 ///
 /// # Errors
-/// [`Error::TooFewSamples`] (< 3 samples), [`Error::NotIncreasing`], [`Error::LengthMismatch`].
+/// [`Error::TooFewSamples`] (< 3 samples), [`Error::NotIncreasing`], [`Error::LengthMismatch`],
+/// [`Error::NonFinite`] for non-finite samples or a derivative that overflows (spacings near
+/// the subnormal range or values near `f64::MAX`).
 ///
 /// # Examples
 /// ```
@@ -578,5 +603,8 @@ pub fn derivative(x: &[f64], y: &[f64]) -> Result<Vec<f64>> {
         d[i] = three(i - 1, i);
     }
     d[n - 1] = three(n - 3, n - 1);
+    for &v in &d {
+        ensure_finite("derivative", v)?;
+    }
     Ok(d)
 }

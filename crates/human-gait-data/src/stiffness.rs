@@ -62,7 +62,8 @@ impl LinearFit {
     pub fn stiffness_n_m_per_kg_deg(&self) -> f64 {
         self.stiffness_n_m_per_kg_rad * std::f64::consts::PI / 180.0
     }
-    /// Rest angle `θ₀ = −c/K` (rad) of the equivalent spring `M = K (θ − θ₀)`.
+    /// Rest angle `θ₀ = −c/K` (rad) of the equivalent spring `M = K (θ − θ₀)` (±∞ or NaN for
+    /// `K = 0`: IEEE division, documented outcome).
     pub fn rest_angle_rad(&self) -> f64 {
         -self.intercept_n_m_per_kg / self.stiffness_n_m_per_kg_rad
     }
@@ -73,7 +74,9 @@ impl LinearFit {
 /// # Errors
 /// [`Error::MissingQuantity`] without moments, [`Error::NonFinite`] / [`Error::OutOfRange`] for
 /// a window outside `[0, 100]` or reversed, [`Error::TooFewSamples`] (< 2 samples inside),
-/// [`Error::DegenerateFit`] if the angle spread is below [`MIN_ANGLE_SPREAD_RAD`].
+/// [`Error::DegenerateFit`] if the angle spread is below [`MIN_ANGLE_SPREAD_RAD`] (or, for
+/// least squares, if every sample inside the window has the same angle),
+/// [`Error::NonFinite`] if a fitted quantity overflows (moments or angles near `f64::MAX`).
 ///
 /// # Examples
 /// ```
@@ -159,6 +162,14 @@ pub fn fit_linear(
             let mm = idx.iter().map(|&i| m[i]).sum::<f64>() / nf;
             let sxy: f64 = idx.iter().map(|&i| (th[i] - tm) * (m[i] - mm)).sum();
             let sxx: f64 = idx.iter().map(|&i| (th[i] - tm).powi(2)).sum();
+            if sxx.is_nan() || sxx <= 0.0 {
+                // the samples inside all have one angle (the spread above came from the
+                // interpolated end points): the least-squares slope is 0/0
+                return Err(Error::DegenerateFit {
+                    name,
+                    spread_rad: hi - lo,
+                });
+            }
             let k = sxy / sxx;
             (k, mm - k * tm)
         }
@@ -185,6 +196,17 @@ pub fn fit_linear(
         .map(|w| 0.5 * (w[0].1 + w[1].1) * (w[1].0 - w[0].0))
         .sum();
     let spring_energy = 0.5 * k * (th_b * th_b - th_a * th_a) + c * (th_b - th_a);
+    for (what, v) in [
+        ("fit stiffness", k),
+        ("fit intercept", c),
+        ("fit R²", r_squared),
+        ("fit spring energy", spring_energy),
+        ("fit joint energy", joint_energy),
+    ] {
+        // angles and moments are finite (validated records), but their sums and products
+        // can overflow for values near f64::MAX
+        ensure_finite(what, v)?;
+    }
     Ok(LinearFit {
         method,
         from_pct,

@@ -219,8 +219,28 @@ fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
 /// # Errors
 /// [`Error::MissingQuantity`] without moments; [`Error::DegenerateFit`] if an element's
 /// elongation never changes over its window; [`Error::DegenerateDesign`] if the elements'
-/// moments are linearly dependent.
+/// moments are linearly dependent or `elements` is empty; the errors of
+/// [`SpringElement::new`] for an element built by hand with invalid fields;
+/// [`Error::NonFinite`] if a fitted value overflows (levers or angles near `f64::MAX`).
+///
+/// The active-set loop drops one element per pass, so it ends after at most
+/// `elements.len() + 1` least-squares solves.
 pub fn fit_storage(cycle: &CycleRecord, elements: &[SpringElement]) -> Result<FittedStorage> {
+    if elements.is_empty() {
+        return Err(Error::DegenerateDesign {
+            what: "no storage elements",
+        });
+    }
+    for el in elements {
+        // the fields are public: a hand-built element gets the checks of `SpringElement::new`
+        SpringElement::new(
+            &el.name,
+            el.knee_lever,
+            el.ankle_lever,
+            el.engaged,
+            el.tension_only,
+        )?;
+    }
     let mk = cycle.knee().moments()?;
     let ma = cycle.ankle().moments()?;
     let n = cycle.percent().len();
@@ -298,12 +318,20 @@ pub fn fit_storage(cycle: &CycleRecord, elements: &[SpringElement]) -> Result<Fi
         ss_r += (mk[i] - fk).powi(2) + (ma[i] - fa).powi(2);
     }
     let m = (2 * samples.len()).max(1) as f64;
-    Ok(FittedStorage {
+    let fitted = FittedStorage {
         elements: elements.to_vec(),
         stiffness: k,
         moment_rms_n_m_per_kg: (ss_m / m).sqrt(),
         residual_rms_n_m_per_kg: (ss_r / m).sqrt(),
-    })
+    };
+    // levers and angles are finite, but the normal equations square them: values near
+    // f64::MAX overflow (∞ − ∞ = NaN in the elimination)
+    for &v in &fitted.stiffness {
+        ensure_finite("storage stiffness", v)?;
+    }
+    ensure_finite("moment RMS (N·m/kg)", fitted.moment_rms_n_m_per_kg)?;
+    ensure_finite("residual RMS (N·m/kg)", fitted.residual_rms_n_m_per_kg)?;
+    Ok(fitted)
 }
 
 /// Energy exchanged by one element (J/kg).
@@ -354,12 +382,48 @@ fn in_window(p: f64, w: Window) -> bool {
 /// with the trapezoid rule over the same intervals.
 ///
 /// # Errors
-/// [`Error::MissingQuantity`] without powers.
+/// [`Error::MissingQuantity`] without powers; [`Error::LengthMismatch`] if `fitted` (public
+/// fields) has not one stiffness per element; [`Error::NonFinite`] /
+/// [`Error::NonPositive`] for a stiffness that is not finite and ≥ 0, a non-finite window,
+/// or a ledger energy that overflows; the errors of [`SpringElement::new`] for an invalid
+/// element.
 pub fn storage_ledger(
     cycle: &CycleRecord,
     fitted: &FittedStorage,
     windows: &PhaseWindows,
 ) -> Result<StorageLedger> {
+    if fitted.stiffness.len() != fitted.elements.len() {
+        return Err(Error::LengthMismatch {
+            name: "storage stiffness",
+            expected: fitted.elements.len(),
+            got: fitted.stiffness.len(),
+        });
+    }
+    for (el, &k) in fitted.elements.iter().zip(&fitted.stiffness) {
+        SpringElement::new(
+            &el.name,
+            el.knee_lever,
+            el.ankle_lever,
+            el.engaged,
+            el.tension_only,
+        )?;
+        ensure_finite("storage stiffness", k)?;
+        if k < 0.0 {
+            return Err(Error::NonPositive {
+                name: "storage stiffness",
+                value: k,
+            });
+        }
+    }
+    for w in [
+        windows.a1_knee,
+        windows.a2_knee,
+        windows.a3_ankle,
+        windows.g_ankle,
+    ] {
+        ensure_finite("window start (%)", w.from_pct)?;
+        ensure_finite("window end (%)", w.to_pct)?;
+    }
     let pct = cycle.percent();
     let t = cycle.stride_time_s();
     let n = pct.len();
@@ -439,10 +503,30 @@ pub fn storage_ledger(
             gen_g += ma.max(0.0);
         }
     }
-    Ok(StorageLedger {
+    let ledger = StorageLedger {
         elements,
         muscle_absorption_a1_a2_a3_j_per_kg: absorb,
         muscle_generation_g_j_per_kg: gen_g,
         muscle_positive_work_j_per_kg: work,
-    })
+    };
+    // ½ k s² and the power integrals overflow for stiffnesses, levers or powers near f64::MAX
+    let mut all: Vec<f64> = ledger
+        .elements
+        .iter()
+        .flat_map(|e| {
+            e.stored_a1_a2_a3_j_per_kg.into_iter().chain([
+                e.returned_in_g_j_per_kg,
+                e.stored_total_j_per_kg,
+                e.returned_total_j_per_kg,
+                e.left_at_release_j_per_kg,
+            ])
+        })
+        .collect();
+    all.extend(ledger.muscle_absorption_a1_a2_a3_j_per_kg);
+    all.push(ledger.muscle_generation_g_j_per_kg);
+    all.extend(ledger.muscle_positive_work_j_per_kg);
+    for v in all {
+        ensure_finite("storage ledger energy (J/kg)", v)?;
+    }
+    Ok(ledger)
 }

@@ -233,7 +233,8 @@ impl CompliantParams {
     /// `D = 2 ζ_st √((M+m) k)`.
     ///
     /// # Errors
-    /// [`Error::NonPositive`] unless `k_scaled > 0` and `zeta_st ≥ 0` (finite).
+    /// [`Error::NonPositive`] unless `k_scaled > 0` and `zeta_st ≥ 0` (finite);
+    /// [`Error::NonFinite`] if the leg stiffness or damping overflows.
     pub fn with_compliant_legs(mut self, k_scaled: f64, zeta_st: f64) -> Result<Self> {
         ensure_positive("k_scaled", k_scaled)?;
         ensure_finite("zeta_st", zeta_st)?;
@@ -245,9 +246,13 @@ impl CompliantParams {
         }
         let mt = self.hip_mass + self.foot_mass;
         let k = k_scaled * mt * self.gravity / self.leg_length;
+        let damping = 2.0 * zeta_st * (mt * k).sqrt();
+        // k_scaled or zeta_st near f64::MAX overflowed to an infinite spring inside `Ok`
+        ensure_finite("leg stiffness", k)?;
+        ensure_finite("leg damping", damping)?;
         self.leg = Some(LegSpring {
             stiffness: k,
-            damping: 2.0 * zeta_st * (mt * k).sqrt(),
+            damping,
         });
         Ok(self)
     }
