@@ -416,3 +416,38 @@ fn closed_loop_with_unbounded_stroke_runs() {
         .expect("runs");
     assert!(run.ledger.max_abs_residual() < LEDGER_TOL);
 }
+
+/// Regression: a frequency whose angular frequency `2πf` overflows gave `x_d(0) = A sin(∞ · 0)`
+/// = NaN from a validated reference.
+#[test]
+fn sine_reference_with_overflowing_angular_frequency_is_typed_error() {
+    let r = SineReference::new(1e-67, 1e308);
+    assert!(matches!(r, Err(Error::NonFiniteDerived { .. })), "{r:?}");
+}
+
+/// Regression: `link_natural_frequency` returned `+∞` inside `Ok` for a subnormal link inertia.
+#[test]
+fn link_natural_frequency_overflow_is_typed_error() {
+    let p = TwoMassParams::new(8.9, f64::MIN_POSITIVE, 6e204, 3e-223, 8.9).expect("valid fields");
+    let r = p.link_natural_frequency(6e204);
+    assert!(matches!(r, Err(Error::NonFiniteDerived { .. })), "{r:?}");
+}
+
+/// Regression: the nominal law returned `complement_norm = ∞` (the norm squares a rate of
+/// ~1e171 m/s) inside `Ok`.
+#[test]
+fn overflowing_complement_norm_is_typed_error() {
+    let d = VsaUt::new(VsaUtParams {
+        spring_constant: 3.18,
+        lever_length: 1.0,
+    })
+    .expect("valid");
+    let p = ControlPoint::new(&d, &Configuration::new(&[1.0, 0.0], 1.0).expect("finite"))
+        .expect("in M");
+    let demand = Demand {
+        force_rate: 0.0,
+        output_velocity: 2.2e171,
+    };
+    let r = Controller::Nominal.rate(&p, &demand);
+    assert!(matches!(r, Err(Error::NonFiniteDerived { .. })), "{r:?}");
+}

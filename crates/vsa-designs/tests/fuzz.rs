@@ -359,3 +359,43 @@ fn datasheet_huge_grid_is_typed_error() {
     };
     assert!(matches!(datasheet(&d, &spec), Err(Error::TooLarge { .. })));
 }
+
+/// Regression: `m_frame` of a design without springs (0 × 0 metric) panicked inside nalgebra
+/// ("Unable to compute the symmetric tridiagonal decomposition of an empty matrix").
+#[test]
+fn m_frame_without_springs_is_typed_error() {
+    let r = m_frame(&DMatrix::zeros(0, 0), &DVector::zeros(0));
+    assert!(matches!(r, Err(Error::OutputDecoupled { .. })), "{r:?}");
+    let d = User {
+        dof: 2,
+        springs: 0,
+        k: 1.0,
+        sqrt_energy: false,
+    };
+    let c = Configuration::new(&[0.5, 0.5], 0.1).expect("finite");
+    assert!(power_flows(&d, &c, &DVector::from_vec(vec![1.0, 0.0])).is_err());
+}
+
+/// Regression: a subnormal lever arm (AwAS `q1 = 5e-324`) made nalgebra's SVD produce NaN and
+/// panic ("Singular value was NaN") inside `velocity_for` / `efficiency_report`.
+#[test]
+fn subnormal_lever_arm_does_not_panic() {
+    let d = BuiltinDesign::report_d5_1()[1];
+    let c = Configuration::new(&[5e-324, 0.0], 0.0).expect("finite");
+    // K = 2k q1² cos 2α underflows to 0: the inverse problem has no stiffness to work with
+    let v = velocity_for(&d, &c, 0.0, 0.0);
+    assert!(matches!(v, Err(Error::ZeroStiffness { .. })), "{v:?}");
+    // A = q1 [[0, −1], [0, 1]] is below the rank tolerance: rank 0, ker A = ℝ², K unchanged
+    let rep = efficiency_report(&d, &c).expect("finite configuration");
+    assert_eq!((rep.rank_a, rep.kernel_basis.len()), (0, 2));
+    assert!(rep.kernel_basis.iter().all(|v| finite(v)) && !rep.energy_efficient);
+}
+
+/// Regression: `power_flows` returned `ṡ_q = A q̇ = ∞` inside `Ok` for a rate near `f64::MAX`.
+#[test]
+fn overflowing_control_rate_is_typed_error() {
+    let d = BuiltinDesign::report_d5_1()[0];
+    let c = d.sample_configuration([0.3, 0.6, 0.2]).expect("valid");
+    let r = power_flows(&d, &c, &DVector::from_vec(vec![0.0, f64::MAX]));
+    assert!(matches!(r, Err(Error::NonFiniteDerived { .. })), "{r:?}");
+}
