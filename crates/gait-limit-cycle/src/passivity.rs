@@ -257,9 +257,14 @@ impl LurieOscillator {
     /// gain `k ≥ 0` and optional adaptation.
     ///
     /// # Errors
-    /// [`Error::NonFinite`] for a non-finite k, [`Error::OutOfRange`] for k < 0.
+    /// [`Error::NonFinite`] for a non-finite k, [`Error::OutOfRange`] for k < 0,
+    /// [`Error::NonPositive`] for an adaptation with `τ` or `κ` not finite and > 0 (its fields
+    /// are public: a hand-built `Adaptation { tau: 0.0, .. }` divided by zero in the flow).
     pub fn new(g: PassiveLti, phi: DualFn, k: f64, adaptation: Option<Adaptation>) -> Result<Self> {
         ensure_finite("k", k)?;
+        if let Some(a) = adaptation {
+            Adaptation::new(a.tau, a.gain)?;
+        }
         if k < 0.0 {
             return Err(Error::OutOfRange {
                 name: "k",

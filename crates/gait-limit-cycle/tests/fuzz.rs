@@ -200,6 +200,11 @@ proptest! {
         if let Ok(ad) = Adaptation::new(a, b) { prop_assert!(ad.tau > 0.0 && ad.gain.is_finite()); }
         if let Ok(l) = LurieOscillator::van_der_pol_type(a, b) { prop_assert!(l.gain().is_finite()); }
         let _ = LurieOscillator::fitzhugh_nagumo_type(a, b, Adaptation::new(c, d).ok());
+        // public fields bypass Adaptation::new: the oscillator re-validates them
+        let hand = Adaptation { tau: c, gain: d };
+        if LurieOscillator::fitzhugh_nagumo_type(1.0, 1.0, Some(hand)).is_ok() {
+            prop_assert!(c.is_finite() && c > 0.0 && d.is_finite() && d > 0.0);
+        }
         if let Ok(h) = HuntCrossley::new(a, b, c) {
             prop_assert!(finite(&[h.stiffness, h.damping, h.exponent]));
         }
