@@ -493,6 +493,8 @@ impl Cpg {
         times: &[f64],
         opts: &SolverOptions,
     ) -> Result<Vec<Vec<f64>>> {
+        crate::error::finite("t0", t0)?;
+        crate::error::finite("t_end", t_end)?;
         check_increasing("times", times)?;
         let sched_t: Vec<f64> = schedule.iter().map(|s| s.0).collect();
         check_increasing("schedule", &sched_t)?;
@@ -648,7 +650,15 @@ impl HipMap {
         Ok(())
     }
 
+    /// Smallest and largest duty factor the map uses: β is clamped into
+    /// `[MIN_DUTY_FACTOR, 1 − MIN_DUTY_FACTOR]` (the phase warp divides by β and 1 − β; every
+    /// gait preset and every filtered β between presets lies far inside).
+    pub const MIN_DUTY_FACTOR: f64 = 0.01;
+
     /// Hip targets of one oscillator with duty factor β (and its rate β̇, 1/s).
+    ///
+    /// Infallible: finite for finite inputs whose products do not overflow; β is clamped as
+    /// said at [`HipMap::MIN_DUTY_FACTOR`] (a NaN β or phase gives NaN targets).
     ///
     /// # Examples
     /// At the start of stance (θ = 0) the leg is fully protracted and on the ground:
@@ -660,6 +670,7 @@ impl HipMap {
     /// approx::assert_abs_diff_eq!(h.lift, 0.0, epsilon = 1e-12);
     /// ```
     pub fn target(&self, o: &OscillatorOutput, beta: f64, beta_rate: f64) -> HipTarget {
+        let beta = beta.clamp(Self::MIN_DUTY_FACTOR, 1.0 - Self::MIN_DUTY_FACTOR);
         let s = (o.phase / TAU).rem_euclid(1.0);
         let s_rate = o.phase_rate / TAU;
         let (pw, pw_rate) = if s < beta {

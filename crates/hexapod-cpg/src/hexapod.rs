@@ -165,7 +165,7 @@ pub struct HexapodParams {
     pub servo: ServoParams,
     /// Foot contact.
     pub contact: ContactParams,
-    /// Gravity (m/s²), default 9.81.
+    /// Gravity (m/s²), default 9.81; must be > 0 (the specific resistance divides by m g d).
     pub gravity: f64,
 }
 
@@ -218,7 +218,8 @@ impl HexapodParams {
         non_negative("contact damping", c.damping)?;
         in_range("friction", c.friction, 0.0, 10.0)?;
         positive("slip_velocity", c.slip_velocity)?;
-        non_negative("gravity", self.gravity)?;
+        // g > 0: the hexapod stands on the ground, and the specific resistance divides by m g d
+        positive("gravity", self.gravity)?;
         Ok(())
     }
 }
@@ -633,8 +634,14 @@ impl Hexapod {
         }
         let fn_ = (c.stiffness * delta - c.damping * v.z).max(0.0);
         let vt = Vector3::new(v.x, v.y, 0.0);
-        let ft = -vt
-            * (c.friction * fn_ / (vt.norm_squared() + c.slip_velocity * c.slip_velocity).sqrt());
+        // |v_t|² + v_s² is 0 only for a foot at rest with a v_s so small that v_s² underflows
+        // (a subnormal v_s): then the friction is 0, not 0/0
+        let slip = (vt.norm_squared() + c.slip_velocity * c.slip_velocity).sqrt();
+        let ft = if slip > 0.0 {
+            -vt * (c.friction * fn_ / slip)
+        } else {
+            Vector3::zeros()
+        };
         let f = Vector3::new(ft.x, ft.y, fn_);
         let diss = (c.stiffness * delta - fn_) * v.z - ft.dot(&vt);
         (f, diss, 0.5 * c.stiffness * delta * delta)
@@ -963,11 +970,16 @@ impl Default for RunOptions {
 }
 
 impl RunOptions {
+    /// Largest number of recorded samples, `⌊duration / sample_dt⌋` (1000 s at 1 ms): the
+    /// samples are allocated up front, so an unbounded count would exhaust memory.
+    pub const MAX_SAMPLES: f64 = 1e6;
+
     /// Check the fields.
     ///
     /// # Errors
     /// [`Error::NonPositive`], [`Error::NonFinite`], [`Error::OutOfRange`] (settle must lie
-    /// in `[0, duration)`, sample_dt ≤ duration).
+    /// in `[0, duration)`, sample_dt ≤ duration, `duration / sample_dt` ≤
+    /// [`RunOptions::MAX_SAMPLES`], `name = "samples"`).
     pub fn validate(&self) -> Result<()> {
         positive("duration", self.duration)?;
         in_range("settle", self.settle, 0.0, self.duration)?;
@@ -981,6 +993,12 @@ impl RunOptions {
         }
         positive("sample_dt", self.sample_dt)?;
         in_range("sample_dt", self.sample_dt, 0.0, self.duration)?;
+        in_range(
+            "samples",
+            (self.duration / self.sample_dt).floor(),
+            1.0,
+            Self::MAX_SAMPLES,
+        )?;
         positive("rtol", self.rtol)?;
         positive("atol", self.atol)?;
         if self.max_steps == 0 {
