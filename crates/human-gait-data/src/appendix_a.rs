@@ -377,6 +377,11 @@ impl AppendixATrial {
     ///
     /// # Errors
     /// Errors of [`derivative`] (never for a parsed trial of ≥ 3 frames).
+    ///
+    /// # Panics
+    /// If `joint` has not one value per frame of this trial (a joint of another trial:
+    /// programmer error).
+    #[track_caller]
     pub fn power_w_per_kg(&self, joint: &TrialJoint, source: PowerSource) -> Result<Vec<f64>> {
         Ok(match source {
             PowerSource::SegmentVelocities => joint.computed_power_w_per_kg(),

@@ -91,6 +91,10 @@ pub struct DetectedStride {
 
 impl DetectedStride {
     /// Event times on `time_s`.
+    ///
+    /// # Panics
+    /// If an index is outside `time_s` (a stride detected on another series: programmer
+    /// error).
     #[track_caller]
     pub fn to_events(&self, time_s: &[f64]) -> GaitEvents {
         GaitEvents {
@@ -120,6 +124,11 @@ fn same_len(s: &FootSignals<'_>) -> usize {
 /// Heel strikes from kinematics: after every forward extreme of `heel_x − hip_x` (a strict
 /// local maximum above half the largest forward excursion), the first local minimum of the
 /// heel height.
+///
+/// NaN samples never form an extreme (comparisons are false); fewer than 3 samples give none.
+///
+/// # Panics
+/// If the slices have different lengths (programmer error).
 #[track_caller]
 pub fn heel_strikes(hip_x_m: &[f64], heel_x_m: &[f64], heel_y_m: &[f64]) -> Vec<usize> {
     assert_eq!(hip_x_m.len(), heel_x_m.len());

@@ -508,7 +508,11 @@ impl CycleRecord {
     pub fn push_off_pct(&self) -> Option<f64> {
         self.push_off_pct
     }
-    /// Linear interpolation of `values` (one per sample) at `pct` (clamped to [0, 100]).
+    /// Linear interpolation of `values` (one per sample) at `pct` (clamped to [0, 100]; a NaN
+    /// `pct` gives NaN).
+    ///
+    /// # Panics
+    /// If `values` has not one value per sample (programmer error).
     #[track_caller]
     pub fn at(&self, values: &[f64], pct: f64) -> f64 {
         assert_eq!(values.len(), self.percent.len(), "one value per sample");
