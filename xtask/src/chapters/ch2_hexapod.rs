@@ -638,7 +638,11 @@ fn claims<'a>(
             v > 2.0,
             Some(v),
             "m/s",
-            format!("ours = the highest velocity of a run that did not fall. {grid_note}"),
+            format!(
+                "ours = the highest velocity of a run that did not fall, with the one gait of \
+                 the grid; ch2.hexapod_design_study chooses the gait parameters by a design \
+                 rule. {grid_note}"
+            ),
         ));
     }
     let (v2, f2) = vmax(c2);

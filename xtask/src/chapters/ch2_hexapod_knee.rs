@@ -393,6 +393,13 @@ fn internal(ctx: &Ctx) -> Result<ChapterPart> {
         .map(|x| (x.k.ln(), x.internal_frequency.ln()))
         .collect();
     let alpha = slope(&pts);
+    let knee_rms_slope = slope(
+        &cells
+            .iter()
+            .filter(|x| x.concept == LegConcept::Knee && x.rms[1] > 0.0)
+            .map(|x| (x.k.ln(), x.rms[1].ln()))
+            .collect::<Vec<_>>(),
+    );
     part.claims.push(Claim::qualitative(
         format!("{ID}.concept_3_internal_frequency_exponent"),
         2,
@@ -406,7 +413,8 @@ fn internal(ctx: &Ctx) -> Result<ChapterPart> {
              standing concept-3 cells; holds if within ±{MODE_EXPONENT_TOL} of {MODE_EXPONENT} \
              (tolerance fixed before the runs). Internal frequencies (Hz; NaN = fell or no \
              peak), in multiples of ν: a value near an integer is a higher gait harmonic rather \
-             than a free leg mode: {}.",
+             than a free leg mode: {}. For comparison, the knee's RMS motion scales as \
+             k_leg^{:.2} (least squares over the same cells; −1 is a quasi-static compliance).",
             pts.len(),
             cells
                 .iter()
@@ -419,7 +427,8 @@ fn internal(ctx: &Ctx) -> Result<ChapterPart> {
                     x.internal_frequency / x.f
                 ))
                 .collect::<Vec<_>>()
-                .join(", ")
+                .join(", "),
+            knee_rms_slope.unwrap_or(f64::NAN)
         ),
     ));
     // figure
@@ -484,19 +493,24 @@ fn internal(ctx: &Ctx) -> Result<ChapterPart> {
                 .collect(),
         );
     }
-    if let (Some(a), Some(&(x0, y0))) = (alpha, pts.first()) {
-        let (k0, k1) = (ks[0], ks[ks.len() - 1]);
+    if let Some(a) = alpha {
+        // lines through the centroid of the fitted points, over their stiffness range
+        let n = pts.len() as f64;
+        let (xm, ym) = (
+            pts.iter().map(|p| p.0).sum::<f64>() / n,
+            pts.iter().map(|p| p.1).sum::<f64>() / n,
+        );
+        let (xa, xb) = pts
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                (a.min(p.0), b.max(p.0))
+            });
+        let ln10 = std::f64::consts::LN_10;
         let line = |e: f64| {
-            vec![
-                (
-                    logk(k0),
-                    (y0 + e * (k0.ln() - x0)) / std::f64::consts::LN_10,
-                ),
-                (
-                    logk(k1),
-                    (y0 + e * (k1.ln() - x0)) / std::f64::consts::LN_10,
-                ),
-            ]
+            [xa, xb]
+                .iter()
+                .map(|&x| (x / ln10, (ym + e * (x - xm)) / ln10))
+                .collect::<Vec<_>>()
         };
         p_freq = p_freq
             .dashed(&format!("fit α = {a:.2}"), line(a))

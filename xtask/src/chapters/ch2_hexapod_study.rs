@@ -503,11 +503,7 @@ fn figure(part: &mut ChapterPart, stages: &[Stage], ctx: &Ctx) {
                 .dashed(&format!("concept {n}, standing"), pts(false))
                 .scatter(&format!("concept {n}, admissible"), pts(true));
         }
-        svgs.push(
-            plot.hline(2.0, "2 m/s (report)")
-                .hline(3.0, "3 m/s (report, concept 2)")
-                .render(),
-        );
+        svgs.push(plot.hline(2.0, "2 m/s").hline(3.0, "3 m/s").render());
     }
     part.figures.push(Figure::new(
         "fig_hexapod_design_study",
