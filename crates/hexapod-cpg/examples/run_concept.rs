@@ -70,25 +70,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     write_atomic(&out.join("trajectory.csv"), &traj)?;
     let l = &run.ledger_end;
-    let ledger = format!(
-        "quantity,energy_J\nkinetic,{}\npotential,{}\njoint_springs,{}\ncontact_springs,{}\n\
-         actuator_positive,{}\nactuator_negative,{}\nleg_damping,{}\ndecoupler_damping,{}\n\
-         contact_dissipation,{}\nelectrical,{}\nleg_spring_stored,{}\nleg_spring_returned,{}\n\
-         residual,{}\n",
-        l.kinetic,
-        l.potential,
-        l.joint_springs,
-        l.contact_springs,
-        l.actuator_positive,
-        l.actuator_negative,
-        l.leg_damping,
-        l.decoupler_damping,
-        l.contact_dissipation,
-        l.electrical,
-        l.leg_spring_stored,
-        l.leg_spring_returned,
-        l.residual(&run.ledger_initial)
-    );
+    let mut ledger = String::from("quantity,energy_J\n");
+    for (name, value) in l.entries() {
+        ledger.push_str(&format!("{name},{value}\n"));
+    }
+    ledger.push_str(&format!("residual,{}\n", l.residual(&run.ledger_initial)));
     write_atomic(&out.join("ledger.csv"), &ledger)?;
     println!(
         "concept {}: {:?}, {:.2} s simulated in {:.2} s (real-time factor {:.2}), wrote {}",

@@ -1104,6 +1104,39 @@ pub struct Ledger {
 }
 
 impl Ledger {
+    /// Number of energies in [`Ledger::entries`].
+    pub const ENTRIES: usize = 12;
+
+    /// The energies (J) with their field names, in declaration order (without the time):
+    /// for tables and CSV files.
+    ///
+    /// # Examples
+    /// ```
+    /// use hexapod_cpg::{CpgCommand, CpgParams, Gait, Hexapod, HexapodParams, HipMap, LegConcept, OscillatorModel};
+    /// let hex = Hexapod::new(HexapodParams::new(LegConcept::Slip), OscillatorModel::Phase,
+    ///                        CpgParams::default(), CpgCommand::new(4.0, 0.35, Gait::Tripod)?,
+    ///                        HipMap::hexapod_default())?;
+    /// let l = hex.ledger(0.0, &hex.initial_state(0.001)?);
+    /// assert_eq!(l.entries()[0], ("kinetic", 0.0));
+    /// # Ok::<(), hexapod_cpg::Error>(())
+    /// ```
+    pub fn entries(&self) -> [(&'static str, f64); Self::ENTRIES] {
+        [
+            ("kinetic", self.kinetic),
+            ("potential", self.potential),
+            ("joint_springs", self.joint_springs),
+            ("contact_springs", self.contact_springs),
+            ("actuator_positive", self.actuator_positive),
+            ("actuator_negative", self.actuator_negative),
+            ("leg_damping", self.leg_damping),
+            ("decoupler_damping", self.decoupler_damping),
+            ("contact_dissipation", self.contact_dissipation),
+            ("electrical", self.electrical),
+            ("leg_spring_stored", self.leg_spring_stored),
+            ("leg_spring_returned", self.leg_spring_returned),
+        ]
+    }
+
     /// Mechanical energy stored: kinetic + potential + springs (J).
     pub fn stored(&self) -> f64 {
         self.kinetic + self.potential + self.joint_springs + self.contact_springs

@@ -91,21 +91,7 @@ fn solver_opts() -> SolverOptions {
 }
 
 fn ledger_finite(l: &Ledger) -> bool {
-    all_finite(&[
-        l.t,
-        l.kinetic,
-        l.potential,
-        l.joint_springs,
-        l.contact_springs,
-        l.actuator_positive,
-        l.actuator_negative,
-        l.leg_damping,
-        l.decoupler_damping,
-        l.contact_dissipation,
-        l.electrical,
-        l.leg_spring_stored,
-        l.leg_spring_returned,
-    ])
+    l.t.is_finite() && l.entries().iter().all(|(_, v)| v.is_finite())
 }
 
 fn metrics_finite(m: &Metrics) -> bool {
