@@ -496,3 +496,30 @@ fn huge_resample_count_is_a_typed_error() {
         Err(Error::OutOfRange { .. })
     ));
 }
+
+/// Zero-length and reversed windows are documented outcomes, not errors or NaN: no energy,
+/// too few samples for a fit, the sample at the instant for the angle maximum.
+#[test]
+fn zero_length_windows() {
+    let pct: Vec<f64> = (0..=10).map(|i| 10.0 * f64::from(i)).collect();
+    let th: Vec<f64> = pct.iter().map(|p| (p * 0.05).sin()).collect();
+    let p: Vec<f64> = pct.iter().map(|x| (x * 0.1).cos()).collect();
+    let knee = JointSeries {
+        angle_rad: th.clone(),
+        moment_n_m_per_kg: Some(th.clone()),
+        power_w_per_kg: Some(p),
+    };
+    let c = CycleRecord::new(1.0, 70.0, pct, knee.clone(), knee, None, None, None).unwrap();
+    for (from_pct, to_pct) in [(30.0, 30.0), (35.0, 35.0), (60.0, 20.0)] {
+        let w = Window { from_pct, to_pct };
+        for s in [PowerSign::Generation, PowerSign::Absorption] {
+            assert_eq!(window_energy(&c, Joint::Knee, w, s).unwrap(), 0.0);
+        }
+        assert!(fit_linear(&c, Joint::Knee, from_pct, to_pct, FitMethod::Secant).is_err());
+    }
+    assert_eq!(angle_max_pct(&c, Joint::Knee, 30.0, 30.0).unwrap(), 30.0);
+    assert!(matches!(
+        angle_max_pct(&c, Joint::Knee, 35.0, 35.0),
+        Err(Error::TooFewSamples { .. })
+    ));
+}
