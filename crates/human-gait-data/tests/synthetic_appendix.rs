@@ -357,8 +357,18 @@ mod mangled {
             if let Ok(tr) = parse(&t[0], &t[1], &t[2], &t[3], Some(&t[4])) {
                 prop_assert!(tr.time_s().windows(2).all(|w| w[1] > w[0]));
                 prop_assert!(tr.knee().moment_n_m_per_kg.iter().all(|x| x.is_finite()));
-                // event detection on whatever was parsed is a result, not a panic
-                let _ = detect_stride(&tr.foot_signals(), &EventDetection::default());
+                // event detection on whatever was parsed is a result, not a panic, and the
+                // numeric pipeline after it gives typed errors or finite values
+                if let Ok(d) = detect_stride(&tr.foot_signals(), &EventDetection::default()) {
+                    for source in [PowerSource::SegmentVelocities, PowerSource::AngleDerivative] {
+                        let Ok(rec) = tr.to_record(d.to_events(tr.time_s()), source) else { continue };
+                        let Ok(c) = rec.resample_cycle(51) else { continue };
+                        let (po, to) = (c.push_off_pct().unwrap_or(40.0), c.toe_off_pct().unwrap_or(60.0));
+                        if let Ok(e) = human_gait_data::phase_energies(&c, &human_gait_data::PhaseWindows::report_d5_1(po, to, 75.0)) {
+                            prop_assert!(e.g_j_per_kg.is_finite() && e.a1_j_per_kg.is_finite());
+                        }
+                    }
+                }
             }
         }
     }
