@@ -175,3 +175,43 @@ fn momentum_is_conserved_in_flight_with_the_cpg_running() {
         assert!(q_end.iter().any(|q| q.abs() > 0.05));
     }
 }
+
+/// The right-hand sides run on per-thread scratch buffers: evaluating the same states on
+/// several threads at once, and after the scratch held a larger model, gives bitwise the same
+/// derivatives as one thread.
+#[test]
+fn rhs_is_bitwise_identical_on_every_thread() {
+    use phs_core::ode::OdeSystem;
+    let small = hexapod(LegConcept::Slip, 3000.0, 5.0);
+    let large = hexapod(LegConcept::Insect, 3000.0, 5.0);
+    let states: Vec<Vec<f64>> = [-0.005, 0.0, 0.002]
+        .iter()
+        .map(|&c| {
+            let mut x = small.initial_state(c).unwrap();
+            let nq = small.multibody().nq();
+            x[nq..nq + 6].copy_from_slice(&[0.3, -0.2, 0.1, 0.5, 0.0, -0.4]);
+            x
+        })
+        .collect();
+    let eval = |hex: &Hexapod| -> Vec<Vec<u64>> {
+        states
+            .iter()
+            .map(|x| {
+                let mut dx = vec![0.0; hex.dim()];
+                hex.rhs(0.0, x, &mut dx);
+                dx.iter().map(|v| v.to_bits()).collect()
+            })
+            .collect()
+    };
+    let reference = eval(&small);
+    // grow this thread's scratch with the larger model, then evaluate the small one again
+    let mut dx = vec![0.0; large.dim()];
+    large.rhs(0.0, &large.initial_state(0.0).unwrap(), &mut dx);
+    assert_eq!(eval(&small), reference);
+    std::thread::scope(|s| {
+        let handles: Vec<_> = (0..3).map(|_| s.spawn(|| eval(&small))).collect();
+        for h in handles {
+            assert_eq!(h.join().unwrap(), reference);
+        }
+    });
+}
