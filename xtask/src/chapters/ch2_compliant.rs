@@ -67,7 +67,7 @@ pub fn experiments() -> Vec<Experiment> {
         Experiment {
             id: "ch2.compliant_stiffness_schedule",
             chapter: 2,
-            title: "Beyond §2.2.3: leg stiffness scheduled with the slope keeps robustness",
+            title: "Beyond §2.2.3: does a leg stiffness scheduled with the slope keep robustness?",
             run: stiffness_schedule,
         },
         Experiment {
@@ -100,8 +100,23 @@ const FP_TOL: f64 = 1e-9;
 /// Distance in (θ, θ̇) to the cycle that counts as converged (rad, rad/s): 1e-6, far below
 /// any perturbation studied and far above the map's integration error (≈ 1e-8).
 const CONV_TOL: f64 = 1e-6;
+/// Convergence distance of trials with compliant legs (rad, rad/s): the 10⁻¹⁰ stride map of
+/// the compliant-leg walker is not smooth at the 10⁻⁵ level (an unperturbed walk on the cycle
+/// at γ = 0.007, K = 218.4 settles to 10⁻¹² and then jumps by 1.5·10⁻⁵, again and again: a
+/// contact event resolved differently), so 1e-6 is unreachable there; 1e-4 is 7× above those
+/// jumps and ≈ 100× below the section deviations a 1-mm step-down causes.
+const CONV_TOL_LEGS: f64 = 1e-4;
 /// Largest number of strides of a convergence trial (the report's 50-step criterion).
 const MAX_STEPS: usize = 50;
+
+/// Convergence distance of trials of walker `w` ([`CONV_TOL`], [`CONV_TOL_LEGS`]).
+fn conv_tol(w: &CompliantWalker) -> f64 {
+    if w.compliant_legs() {
+        CONV_TOL_LEGS
+    } else {
+        CONV_TOL
+    }
+}
 
 fn err(id: &'static str) -> impl Fn(glc::Error) -> HarnessError {
     move |e| HarnessError::experiment(id, e)
@@ -522,9 +537,13 @@ fn table_2_1(ctx: &Ctx) -> Result<ChapterPart> {
                      section map [θ, θ̇, φ̇, z, ż, v_s, δ_st, δ_sw]: {}. The 2 × 2 block on \
                      [θ, θ̇] with the other section coordinates frozen has eigenvalues {} (not \
                      multipliers of the gait: freezing the contact state and φ̇ while θ, θ̇ move \
-                     is not an invariant reduction). Rigid-contact compass walker: {}. The \
-                     report's pair (one eigenvalue ≈ 0) looks like a projection onto a slow \
-                     manifold with an unreported chart; the difference to ours is not closed.",
+                     is not an invariant reduction). Rigid-contact compass walker: {}. \
+                     Thirteen candidate explanations were tested numerically in \
+                     ch2.compliant_table_2_1_hypotheses (rigid and compliant full maps, 2 × 2 \
+                     blocks, φ̇ = 0 imposed, contact at rest, one-sided (0.4, 0.8) scaling, a \
+                     2-step map, a 10× stiffer ground, doubled ground damping): none gives the \
+                     report's real pairs with λ₂ ≈ −0.0007 (docs/errata/compliant-walker.md); \
+                     the difference is not closed.",
                     if j == 0 { "dominant" } else { "second" },
                     full.len(),
                     fmt(&full, 4),
@@ -774,7 +793,7 @@ fn scan_step_down(
     let mut continuous = 0.0;
     let mut contiguous = true;
     for &h in heights {
-        let t = converges(w, &start, h, centers, MAX_STEPS, CONV_TOL, &run_opts())?;
+        let t = converges(w, &start, h, centers, MAX_STEPS, conv_tol(w), &run_opts())?;
         if t.converged && contiguous {
             continuous = h;
         }
@@ -1267,7 +1286,9 @@ fn legs(ctx: &Ctx) -> Result<ChapterPart> {
     let k_fast = first_k(&|r| r.speed > r9.speed);
     let grid_note = format!(
         "K grid {ks:?}, ζ_st = {zeta}, γ = {gamma}; stable cycles at K = {:?}; step-down \
-         resolution 0.25 mm. Rigid legs at γ = 0.009: speed {:.4} m/s, step-down {:.2} mm.",
+         resolution 0.25 mm; a trial converges within {CONV_TOL_LEGS} of the cycle settled \
+         with the trial tolerance (docs/models/compliant-walker.md). Rigid legs at γ = 0.009: \
+         speed {:.4} m/s, step-down {:.2} mm.",
         ok.iter().map(|r| r.k).collect::<Vec<_>>(),
         r9.speed,
         rob(r9) * 1e3
@@ -1550,7 +1571,8 @@ fn fig_2_13(ctx: &Ctx) -> Result<ChapterPart> {
         s2.3,
         s3.3
     );
-    let holds_best = best.is_some_and(|b| region(b.0) == 1);
+    // strictly better than both other regions: a tie at the 0.5-mm resolution does not count
+    let holds_best = s2.2 > s1.2 && s2.2 > s3.2;
     let holds_low = (s1.0 < s2.0 || s1.1 > s2.1) && s1.3;
     let holds_high = (s3.0 < s2.0 || s3.1 > s2.1) && !s3.3 && s3.2 < s2.2;
     let claims = [
@@ -1663,7 +1685,7 @@ fn continuous_step_down(w: &CompliantWalker, z: &[f64], quick: bool) -> glc::Res
     let centre = vec![settled_centre(w, z)?];
     let start = SectionCoords { walker: w }.lift(&centre[0]);
     let ok = |h: f64| -> glc::Result<bool> {
-        Ok(converges(w, &start, h, &centre, MAX_STEPS, CONV_TOL, &run_opts())?.converged)
+        Ok(converges(w, &start, h, &centre, MAX_STEPS, conv_tol(w), &run_opts())?.converged)
     };
     let mut lo = 0.0;
     let mut hi = None;
@@ -1699,6 +1721,8 @@ struct ScheduleCell {
     k: f64,
     /// Whether a stable period-one cycle was found.
     stable: bool,
+    /// Spectral radius of the full section map (NaN without a cycle).
+    rho: f64,
     speed: f64,
     /// Continuous step-down limit (m; 0 without a stable cycle).
     robustness: f64,
@@ -1714,12 +1738,14 @@ fn schedule_cell(gamma: f64, k: Option<f64>, quick: bool) -> glc::Result<Schedul
         gamma,
         k: k.unwrap_or(f64::NAN),
         stable: false,
+        rho: f64::NAN,
         speed: f64::NAN,
         robustness: 0.0,
     };
     match cycle_of(p, transient) {
         Ok((w, c)) if c.fixed_point.is_stable() => {
             cell.stable = true;
+            cell.rho = c.fixed_point.spectral_radius();
             cell.speed = c.stride.speed();
             cell.robustness = continuous_step_down(&w, &c.fixed_point.z, quick)?;
         }
@@ -1811,12 +1837,14 @@ struct Segment {
     failed_at: Option<usize>,
 }
 
+/// One stride of a walk over changing slopes: `(stride index, γ, θ at the section, speed)`.
+type WalkSample = (f64, f64, f64, f64);
+
 /// Walk over slopes `plan = [(γ, K)]`: starts on the settled cycle of the first entry; at each
 /// change the slope and the leg stiffness switch at a section (leg swap) and the walker walks
 /// until it is within [`CONV_TOL`] of the new cycle (≤ [`MAX_STEPS`] strides). Returns the
 /// segments and `(stride index, γ, θ at the section, speed)` per stride.
-#[allow(clippy::type_complexity)]
-fn walk_plan(plan: &[(f64, f64)]) -> glc::Result<(Vec<Segment>, Vec<(f64, f64, f64, f64)>)> {
+fn walk_plan(plan: &[(f64, f64)]) -> glc::Result<(Vec<Segment>, Vec<WalkSample>)> {
     let mut segs = Vec::new();
     let mut trace = Vec::new();
     let mut cur: Option<(CompliantWalker, StrideStart)> = None;
@@ -1855,7 +1883,7 @@ fn walk_plan(plan: &[(f64, f64)]) -> glc::Result<(Vec<Segment>, Vec<(f64, f64, f
                     let z = coords.project(&start.x);
                     n += 1;
                     trace.push((n as f64, gamma, z[0], s.speed()));
-                    if (z[0] - centre[0]).abs().max((z[1] - centre[1]).abs()) <= CONV_TOL {
+                    if (z[0] - centre[0]).abs().max((z[1] - centre[1]).abs()) <= conv_tol(&w) {
                         seg.strides_to_converge = Some(i + 1);
                         break;
                     }
@@ -1938,48 +1966,65 @@ fn stiffness_schedule(ctx: &Ctx) -> Result<ChapterPart> {
             _ => Some(k),
         })
         .expect("non-empty K grid");
-    // phase 2: the schedule at every slope (fit and mid slopes), fixed K at the mid slopes
+    // second rule: a lookup table, the argmax K of the nearest fit slope (ties: the lower)
+    let lookup = |g: f64| {
+        argmax
+            .iter()
+            .fold(None::<(f64, f64)>, |b, p| match b {
+                Some(b) if (b.0 - g).abs() <= (p.0 - g).abs() + 1e-12 => Some(b),
+                _ => Some(*p),
+            })
+            .expect("non-empty slopes")
+            .1
+    };
+    // phase 2: both schedules at every slope (fit and mid slopes), fixed K at the mid slopes
     let eval: Vec<f64> = {
         let mut v: Vec<f64> = slopes.iter().chain(&mids).copied().collect();
         v.sort_by(f64::total_cmp);
         v
     };
-    let jobs2: Vec<(f64, f64)> = eval
+    let on_grid = |g: f64, k: f64| {
+        grid.iter()
+            .find(|c| (c.gamma - g).abs() < 1e-12 && c.k == k)
+            .copied()
+    };
+    let mut jobs2: Vec<(f64, f64)> = Vec::new();
+    for (g, k) in eval
         .iter()
         .map(|&g| (g, schedule(g)))
+        .chain(eval.iter().map(|&g| (g, lookup(g))))
         .chain(mids.iter().map(|&g| (g, k_fixed)))
-        .collect();
-    let plan_sched: Vec<(f64, f64)> = ctx
-        .pick(
-            vec![0.009, 0.011],
-            vec![0.009, 0.007, 0.005, 0.007, 0.009, 0.011, 0.013],
-        )
-        .into_iter()
-        .map(|g| (g, schedule(g)))
-        .collect();
-    let plan_fixed: Vec<(f64, f64)> = plan_sched.iter().map(|(g, _)| (*g, k_fixed)).collect();
-    let pr = ctx.progress("stiffness schedule evaluation", jobs2.len() as u64 + 2);
+    {
+        if on_grid(g, k).is_none() && !jobs2.contains(&(g, k)) {
+            jobs2.push((g, k));
+        }
+    }
+    let plan_slopes: Vec<f64> = ctx.pick(
+        vec![0.009, 0.011],
+        vec![0.009, 0.007, 0.005, 0.007, 0.009, 0.011, 0.013],
+    );
+    let plan_of = |f: &dyn Fn(f64) -> f64| -> Vec<(f64, f64)> {
+        plan_slopes.iter().map(|&g| (g, f(g))).collect()
+    };
+    let mut plans: Vec<Vec<(f64, f64)>> = Vec::new();
+    for plan in [plan_of(&schedule), plan_of(&lookup), plan_of(&|_| k_fixed)] {
+        if !plans.contains(&plan) {
+            plans.push(plan);
+        }
+    }
+    let pr = ctx.progress(
+        "stiffness schedule evaluation",
+        (jobs2.len() + plans.len()) as u64,
+    );
     let cells2: Vec<glc::Result<ScheduleCell>> = jobs2
         .par_iter()
         .map(|&(g, k)| {
-            // a scheduled K on the grid (clamped ends, quick mode) reuses the grid cell
-            let on_grid = grid
-                .iter()
-                .find(|c| (c.gamma - g).abs() < 1e-12 && c.k == k);
-            let c = match on_grid {
-                Some(c) => Ok(*c),
-                None => schedule_cell(g, Some(k), ctx.quick),
-            };
+            let c = schedule_cell(g, Some(k), ctx.quick);
             pr.inc();
             c
         })
         .collect();
     let cells2: Vec<ScheduleCell> = cells2.into_iter().collect::<glc::Result<_>>().map_err(&e)?;
-    let plans: Vec<&Vec<(f64, f64)>> = if plan_fixed == plan_sched {
-        vec![&plan_sched]
-    } else {
-        vec![&plan_sched, &plan_fixed]
-    };
     let walks: Vec<glc::Result<_>> = plans
         .par_iter()
         .map(|plan| {
@@ -1988,28 +2033,32 @@ fn stiffness_schedule(ctx: &Ctx) -> Result<ChapterPart> {
             r
         })
         .collect();
-    let mut walks = walks.into_iter();
-    let (segs_s, trace_s) = walks.next().expect("two walks").map_err(&e)?;
-    let (segs_f, trace_f) = match walks.next() {
-        Some(w) => w.map_err(&e)?,
-        None => (segs_s.clone(), trace_s.clone()),
+    let walks: Vec<(Vec<Segment>, Vec<WalkSample>)> =
+        walks.into_iter().collect::<glc::Result<_>>().map_err(&e)?;
+    let walk_of = |plan: &Vec<(f64, f64)>| {
+        &walks[plans.iter().position(|p| p == plan).expect("planned walk")]
     };
-    let sched_cells: Vec<&ScheduleCell> = cells2[..eval.len()].iter().collect();
-    let fixed_cells: Vec<&ScheduleCell> = eval
-        .iter()
-        .map(|&g| {
-            if slopes.iter().any(|s| (s - g).abs() < 1e-12) {
-                at(g, k_fixed)
-            } else {
-                cells2[eval.len()..]
-                    .iter()
-                    .find(|c| (c.gamma - g).abs() < 1e-12)
-                    .expect("mid slope")
-            }
+    let (segs_s, trace_s) = walk_of(&plan_of(&schedule));
+    let (segs_l, trace_l) = walk_of(&plan_of(&lookup));
+    let (segs_f, trace_f) = walk_of(&plan_of(&|_| k_fixed));
+    let cell = |g: f64, k: f64| {
+        on_grid(g, k).unwrap_or_else(|| {
+            *cells2
+                .iter()
+                .find(|c| (c.gamma - g).abs() < 1e-12 && c.k == k)
+                .expect("evaluated cell")
         })
+    };
+    let r_s: Vec<f64> = eval
+        .iter()
+        .map(|&g| cell(g, schedule(g)).robustness)
         .collect();
-    let r_s: Vec<f64> = sched_cells.iter().map(|c| c.robustness).collect();
-    let r_f: Vec<f64> = fixed_cells.iter().map(|c| c.robustness).collect();
+    let r_l: Vec<f64> = eval
+        .iter()
+        .map(|&g| cell(g, lookup(g)).robustness)
+        .collect();
+    let r_f: Vec<f64> = eval.iter().map(|&g| cell(g, k_fixed).robustness).collect();
+    let rho_s: Vec<f64> = eval.iter().map(|&g| cell(g, schedule(g)).rho).collect();
     // loss: the worst slope's limit against the design slope's (positive: robustness lost)
     let i_ref = eval
         .iter()
@@ -2023,7 +2072,7 @@ fn stiffness_schedule(ctx: &Ctx) -> Result<ChapterPart> {
             1.0
         }
     };
-    let (x_s, y_f) = (loss(&r_s), loss(&r_f));
+    let (x_s, x_l, y_f) = (loss(&r_s), loss(&r_l), loss(&r_f));
     let worst = |r: &[f64]| r.iter().copied().fold(f64::INFINITY, f64::min);
     let mm = |v: &[f64]| {
         v.iter()
@@ -2038,23 +2087,32 @@ fn stiffness_schedule(ctx: &Ctx) -> Result<ChapterPart> {
          line K(γ) = {a:.1} + {b:.0} γ clamped to [{k_lo}, {k_hi}], evaluated off-grid at the \
          fit slopes and at the mid slopes {mids:?} (not used in the fit). Best fixed K = \
          {k_fixed} (largest worst-case limit over the fit slopes). Slopes {eval:?}: scheduled \
-         K = [{}], limits {} mm (scheduled) vs {} mm (fixed K = {k_fixed}); rigid legs at the \
-         fit slopes: {} mm. Spread 1 − min/max over the slopes: {:.3} (scheduled), {:.3} \
-         (fixed). Step-down: {} mm grid to the first failure, then {} bisections.",
+         K = [{}], limits {} mm (spectral radius of the scheduled cycles [{}]); lookup rule \
+         (argmax K of the nearest fit slope) K = {:?}, limits {} mm; fixed K = {k_fixed}: {} mm; \
+         rigid legs at the fit slopes: {} mm. Spread 1 − min/max over the slopes: {:.3} \
+         (line), {:.3} (lookup), {:.3} (fixed). Step-down: {} mm grid to the first failure, \
+         then {} bisections.",
         argmax.iter().map(|p| p.1).collect::<Vec<_>>(),
         eval.iter()
             .map(|g| format!("{:.1}", schedule(*g)))
             .collect::<Vec<_>>()
             .join(", "),
         mm(&r_s),
+        rho_s
+            .iter()
+            .map(|r| format!("{r:.2}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        eval.iter().map(|g| lookup(*g)).collect::<Vec<_>>(),
+        mm(&r_l),
         mm(&r_f),
         mm(&r_rigid),
         spread(&r_s),
+        spread(&r_l),
         spread(&r_f),
         SCHEDULE_H_STEP[usize::from(!ctx.quick)] * 1e3,
         SCHEDULE_BISECTIONS[usize::from(!ctx.quick)],
     );
-    let maintained = x_s <= 1.0 - MAINTAINED_FRACTION;
     let claim = |cid: &str, what: &str, holds: bool, ours: f64, note: String| {
         if ctx.quick {
             Claim::skipped(
@@ -2069,33 +2127,53 @@ fn stiffness_schedule(ctx: &Ctx) -> Result<ChapterPart> {
             Claim::qualitative(cid, 2, what, holds, Some(ours), "", note)
         }
     };
-    part.claims.push(claim(
-        "ch2.compliant_stiffness_schedule.robustness_maintained",
-        "Beyond the report (§2.2.3: \"if the compliance is variable, robustness can be \
-         maintained over different slope angles\"): with a stiffness schedule K(γ) the \
-         step-down limit stays at or above 80 % of its value at the design slope γ = 0.009 \
-         over γ = 0.005…0.013",
-        maintained,
-        x_s,
-        format!(
-            "ours = loss 1 − min_γ h(γ)/h(0.009) of the schedule = {x_s:.3} (best fixed K = \
-             {k_fixed}: {y_f:.3}). {rule_note}"
+    for (suffix, rule, x, r) in [
+        (
+            "",
+            "least-squares line through the per-slope argmax",
+            x_s,
+            &r_s,
         ),
-    ));
-    part.claims.push(claim(
-        "ch2.compliant_stiffness_schedule.better_than_fixed",
-        "Beyond the report: the scheduled K loses less robustness over the slope range than \
-         the best fixed K, and its worst-case step-down limit is not smaller",
-        x_s < y_f && worst(&r_s) >= worst(&r_f),
-        y_f - x_s,
-        format!(
-            "Loss against γ = 0.009: schedule {x_s:.3}, best fixed K {y_f:.3} (ours = the \
-             difference); worst limit over the slopes {:.2} mm (schedule) vs {:.2} mm (fixed). \
-             {rule_note}",
-            worst(&r_s) * 1e3,
-            worst(&r_f) * 1e3,
+        (
+            "_lookup",
+            "lookup table (argmax K of the nearest fit slope)",
+            x_l,
+            &r_l,
         ),
-    ));
+    ] {
+        part.claims.push(claim(
+            &format!("ch2.compliant_stiffness_schedule.robustness_maintained{suffix}"),
+            &format!(
+                "Beyond the report (§2.2.3: \"if the compliance is variable, robustness can be \
+                 maintained over different slope angles\"): with the stiffness schedule K(γ) \
+                 of a {rule} the step-down limit stays at or above 80 % of its value at the \
+                 design slope γ = 0.009 over γ = 0.005…0.013"
+            ),
+            x <= 1.0 - MAINTAINED_FRACTION,
+            x,
+            format!(
+                "ours = loss 1 − min_γ h(γ)/h(0.009) of this schedule = {x:.3} (line {x_s:.3}, \
+                 lookup {x_l:.3}, best fixed K = {k_fixed}: {y_f:.3}). {rule_note}"
+            ),
+        ));
+        part.claims.push(claim(
+            &format!("ch2.compliant_stiffness_schedule.better_than_fixed{suffix}"),
+            &format!(
+                "Beyond the report: the schedule of a {rule} loses less robustness over the \
+                 slope range than the best fixed K, and its worst-case step-down limit is not \
+                 smaller"
+            ),
+            x < y_f && worst(r) >= worst(&r_f),
+            y_f - x,
+            format!(
+                "Loss against γ = 0.009: schedule {x:.3}, best fixed K {y_f:.3} (ours = the \
+                 difference); worst limit over the slopes {:.2} mm (schedule) vs {:.2} mm \
+                 (fixed). {rule_note}",
+                worst(r) * 1e3,
+                worst(&r_f) * 1e3,
+            ),
+        ));
+    }
     let seg_note = |segs: &[Segment]| {
         segs.iter()
             .map(|s| {
@@ -2106,7 +2184,8 @@ fn stiffness_schedule(ctx: &Ctx) -> Result<ChapterPart> {
                     match (s.strides_to_converge, s.failed_at) {
                         (Some(n), _) => format!("converged in {n} strides"),
                         (None, Some(i)) => format!("failed at stride {i}"),
-                        (None, None) => format!("not within {CONV_TOL} in {MAX_STEPS} strides"),
+                        (None, None) =>
+                            format!("not within {CONV_TOL_LEGS} in {MAX_STEPS} strides"),
                     }
                 )
             })
@@ -2116,28 +2195,34 @@ fn stiffness_schedule(ctx: &Ctx) -> Result<ChapterPart> {
     let all_conv = |segs: &[Segment], n: usize| {
         segs.len() == n && segs.iter().all(|s| s.strides_to_converge.is_some())
     };
-    part.claims.push(Claim::qualitative(
-        "ch2.compliant_stiffness_schedule.switching_keeps_walking",
-        2,
-        "Beyond the report: a walker whose leg stiffness is switched by the schedule when the \
-         slope changes mid-walk (at a leg swap) keeps walking and converges to each new cycle",
-        all_conv(&segs_s, plan_sched.len()),
-        segs_s
-            .iter()
-            .filter_map(|s| s.strides_to_converge)
-            .max()
-            .map(|n| n as f64),
-        "strides",
-        format!(
-            "Scheduled: {}. Same slope changes with the fixed K = {k_fixed}: {}. The slope \
-             turns under the stance foot at a section (the state is re-expressed in the new \
-             slope frame, the trailing foot keeps its penetration of the old ground); the leg \
-             springs keep their length and rate, their stiffness and damper jump. ours = the \
-             largest number of strides to converge (within {CONV_TOL} of the new cycle).",
-            seg_note(&segs_s),
-            seg_note(&segs_f)
-        ),
-    ));
+    for (suffix, rule, segs) in [("", "line", segs_s), ("_lookup", "lookup-table", segs_l)] {
+        part.claims.push(Claim::qualitative(
+            format!("ch2.compliant_stiffness_schedule.switching_keeps_walking{suffix}"),
+            2,
+            format!(
+                "Beyond the report: a walker whose leg stiffness is switched by the {rule} \
+                 schedule when the slope changes mid-walk (at a leg swap) keeps walking and \
+                 converges to each new cycle"
+            ),
+            all_conv(segs, plan_slopes.len()),
+            segs.iter()
+                .filter_map(|s| s.strides_to_converge)
+                .max()
+                .map(|n| n as f64),
+            "strides",
+            format!(
+                "This schedule: {}. Same slope changes with the fixed K = {k_fixed}: {}. The \
+                 slope turns under the stance foot at a section (the state is re-expressed in \
+                 the new slope frame, the trailing foot keeps its penetration of the old \
+                 ground; a change Δγ lowers the next landing by ≈ Δγ · step length ≈ 0.6 mm \
+                 per 0.002 rad); the leg springs keep their length and rate, their stiffness \
+                 and damper jump. ours = the largest number of strides to converge (within \
+                 {CONV_TOL_LEGS} of the new cycle).",
+                seg_note(segs),
+                seg_note(segs_f)
+            ),
+        ));
+    }
     // figure
     let mut p1 = Plot::new(
         "Robustness over the slope (ζ_st = 0.15)",
@@ -2162,6 +2247,10 @@ fn stiffness_schedule(ctx: &Ctx) -> Result<ChapterPart> {
             "scheduled K(γ)",
             eval.iter().zip(&r_s).map(|(g, r)| (*g, r * 1e3)).collect(),
         )
+        .line(
+            "lookup K(γ)",
+            eval.iter().zip(&r_l).map(|(g, r)| (*g, r * 1e3)).collect(),
+        )
         .scatter(
             "rigid legs",
             rigid
@@ -2176,6 +2265,7 @@ fn stiffness_schedule(ctx: &Ctx) -> Result<ChapterPart> {
             "K(γ) = a + b γ",
             eval.iter().map(|&g| (g, schedule(g))).collect(),
         )
+        .dashed("lookup", eval.iter().map(|&g| (g, lookup(g))).collect())
         .hline(k_fixed, "best fixed K")
         .render();
     let p3 = Plot::new(
@@ -2183,7 +2273,14 @@ fn stiffness_schedule(ctx: &Ctx) -> Result<ChapterPart> {
         "stride",
         "θ at the section (rad)",
     )
-    .line("scheduled K", trace_s.iter().map(|t| (t.0, t.2)).collect())
+    .line(
+        "line schedule",
+        trace_s.iter().map(|t| (t.0, t.2)).collect(),
+    )
+    .line(
+        "lookup schedule",
+        trace_l.iter().map(|t| (t.0, t.2)).collect(),
+    )
     .dashed(
         &format!("fixed K = {k_fixed}"),
         trace_f.iter().map(|t| (t.0, t.2)).collect(),
@@ -2208,6 +2305,7 @@ fn stiffness_schedule(ctx: &Ctx) -> Result<ChapterPart> {
                 c.gamma,
                 c.k,
                 f64::from(u8::from(c.stable)),
+                c.rho,
                 c.speed,
                 c.robustness,
             ]
@@ -2219,6 +2317,7 @@ fn stiffness_schedule(ctx: &Ctx) -> Result<ChapterPart> {
             "gamma",
             "K_scaled_nan_rigid",
             "stable",
+            "spectral_radius",
             "speed_m_per_s",
             "step_down_m",
         ],
@@ -2230,9 +2329,11 @@ fn stiffness_schedule(ctx: &Ctx) -> Result<ChapterPart> {
         fit: (f64, f64),
         k_fixed: f64,
         scheduled: Vec<f64>,
+        lookup: Vec<f64>,
         fixed: Vec<f64>,
         rigid: Vec<f64>,
         walk_scheduled: &'a [Segment],
+        walk_lookup: &'a [Segment],
         walk_fixed: &'a [Segment],
     }
     part.snapshots.push(Snapshot::new(
@@ -2242,10 +2343,12 @@ fn stiffness_schedule(ctx: &Ctx) -> Result<ChapterPart> {
             fit: (a, b),
             k_fixed,
             scheduled: r_s,
+            lookup: r_l,
             fixed: r_f,
             rigid: r_rigid,
-            walk_scheduled: &segs_s,
-            walk_fixed: &segs_f,
+            walk_scheduled: segs_s,
+            walk_lookup: segs_l,
+            walk_fixed: segs_f,
         },
         4,
     ));
