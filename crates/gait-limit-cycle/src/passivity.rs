@@ -168,13 +168,18 @@ impl PassiveLti {
         self.a.nrows()
     }
 
-    /// Storage `S(x) = ½ xᵀ P x`.
+    /// Storage `S(x) = ½ xᵀ P x` (infallible: ±∞ or NaN when the quadratic form overflows,
+    /// documented outcome).
+    ///
+    /// # Panics
+    /// If `x.len() != self.dim()` (programmer error).
+    #[track_caller]
     pub fn storage(&self, x: &[f64]) -> f64 {
         let x = DVector::from_column_slice(x);
         0.5 * x.dot(&(&self.p * &x))
     }
 
-    /// Output `y = Cᵀ x`.
+    /// Output `y = Cᵀ x` (infallible; uses the first n entries of `x`, overflow propagates).
     pub fn output(&self, x: &[f64]) -> f64 {
         self.c.iter().zip(x).map(|(a, b)| a * b).sum()
     }
@@ -325,7 +330,12 @@ impl LurieOscillator {
         (r.re, r.eps)
     }
 
-    /// Input `u` of the forward path at state `s` (u_ext = 0).
+    /// Input `u` of the forward path at state `s` (u_ext = 0). Infallible: a non-finite `φ`
+    /// or state propagates (documented outcome; the integrators reject it as a typed error).
+    ///
+    /// # Panics
+    /// If `s` is shorter than [`Autonomous::dim`] (programmer error).
+    #[track_caller]
     pub fn input(&self, s: &[f64]) -> f64 {
         let n = self.g.dim();
         let y = self.g.output(&s[..n]);
@@ -409,6 +419,13 @@ impl LurieOscillator {
     /// Passivity inequality (2.4) along a trajectory of the loop: samples `(t, x)` of the full
     /// state; returns `max_t [S(x(t)) − S(x(0)) − ∫₀ᵗ u y dt]` (≤ 0 up to quadrature error if
     /// the forward path is passive) with the supply integral by the trapezoid rule.
+    ///
+    /// Infallible: 0 for no samples; NaN if a sample's defect is NaN, +∞ if it overflows
+    /// (documented outcome).
+    ///
+    /// # Panics
+    /// If a sample state is shorter than the forward path's dimension (programmer error).
+    #[track_caller]
     pub fn passivity_defect(&self, samples: &[(f64, Vec<f64>)]) -> f64 {
         let n = self.g.dim();
         let Some((_, x0)) = samples.first() else {
@@ -423,7 +440,12 @@ impl LurieOscillator {
             let cur = supply(x);
             w += 0.5 * (t - prev.0) * (cur + prev.1);
             prev = (*t, cur);
-            worst = worst.max(self.g.storage(&x[..n]) - s0 - w);
+            let d = self.g.storage(&x[..n]) - s0 - w;
+            if d.is_nan() {
+                // `f64::max` would skip it and report a passive-looking defect
+                return f64::NAN;
+            }
+            worst = worst.max(d);
         }
         worst
     }

@@ -590,3 +590,15 @@ fn hand_built_zero_mass_walker_gives_typed_errors() {
     assert!(o.is_err(), "{o:?}");
     let _ = w.dim();
 }
+
+/// Regression: `passivity_defect` skipped a NaN sample (`f64::max` ignores NaN) and reported
+/// a passive-looking defect; now NaN propagates (documented outcome of an infallible check).
+#[test]
+fn passivity_defect_propagates_nan() {
+    let l = LurieOscillator::van_der_pol_type(1.0, 2.0).unwrap();
+    let ok = [(0.0, vec![0.1, 0.0]), (0.1, vec![0.1, 0.05])];
+    assert!(l.passivity_defect(&ok).is_finite());
+    let bad = [(0.0, vec![0.1, 0.0]), (0.1, vec![f64::NAN, 0.05])];
+    assert!(l.passivity_defect(&bad).is_nan());
+    assert_eq!(l.passivity_defect(&[]), 0.0);
+}
