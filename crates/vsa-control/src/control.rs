@@ -19,6 +19,11 @@ const SPLIT_MAX_ITERATIONS: usize = 10_000;
 /// inside the SVD would overflow or underflow).
 const SPLIT_RESCALE_ABOVE: f64 = 1e150;
 
+/// Entries below `SPLIT_FLUSH_RELATIVE · max|A|` are set to 0 before the SVD of
+/// [`KernelSplit::new`]: 70 orders below [`KERNEL_RTOL`], so no rank decision changes, while
+/// mixed with the large entries they underflow inside the sweeps and turn rotations into NaN.
+const SPLIT_FLUSH_RELATIVE: f64 = 1e-80;
+
 /// The force law `Ḟ = g_F(F_d, F) = k_F (F_d − F)`: first-order tracking of the desired output
 /// force with bandwidth `k_F` (1/s). The report leaves `g_F` open (section 5.1.2).
 ///
@@ -200,11 +205,12 @@ impl KernelSplit {
         // Row space of A (= D) from the thin SVD; ker A is its orthogonal complement, taken
         // from the projector I − a²a²ᵀ whose eigenvalues are 0 or 1 (well separated).
         // Entries beyond 1e±150 are decomposed as A / max|A| (singular values scaled back), and
-        // entries 150 orders below the largest flushed to zero, so that the rotations of the SVD
-        // stay finite; ordinary matrices are decomposed unchanged.
+        // entries 80 orders below the largest flushed to zero (far below the rank tolerance),
+        // so that the rotations of the SVD stay finite; ordinary matrices are decomposed
+        // unchanged.
         let amax = a.amax();
         let extreme = !(1.0 / SPLIT_RESCALE_ABOVE..=SPLIT_RESCALE_ABOVE).contains(&amax);
-        let tiny = |x: f64| x != 0.0 && x.abs() < amax / SPLIT_RESCALE_ABOVE;
+        let tiny = |x: f64| x != 0.0 && x.abs() < amax * SPLIT_FLUSH_RELATIVE;
         let (decomposed, scale) = if amax > 0.0 && (extreme || a.iter().any(|&x| tiny(x))) {
             (a.map(|x| if tiny(x) { 0.0 } else { x / amax }), amax)
         } else {

@@ -19,7 +19,9 @@ use vsa_control::{
     StiffnessMechanism, StiffnessSchedule, Stroke, TwoMassJoint, TwoMassParams, actuator_abs_work,
     efficient_rate, motion_energy, nominal_rate, stiffness_part, track_link, weighted_pinv,
 };
-use vsa_designs::{Awas, AwasParams, Configuration, VsaUt, VsaUtParams};
+use vsa_designs::{
+    Antagonistic, Awas, AwasParams, Configuration, QuadraticSpringParams, VsaUt, VsaUtParams, Vsj,
+};
 
 fn config(cases: u32) -> ProptestConfig {
     ProptestConfig {
@@ -129,14 +131,18 @@ proptest! {
     fn control_laws_anywhere(
         k in wild(), l in wild(), q1 in wild(), q2 in wild(), r in wild(),
         force_rate in wild(), velocity in wild(), floor in wild(), scale in wild(),
-        target in wild(), gain in wild(), awas in any::<bool>(),
+        target in wild(), gain in wild(), kind in any::<u8>(),
     ) {
         let demand = Demand { force_rate, output_velocity: velocity };
         let c = Configuration::new(&[q1, q2], r);
-        let points: Vec<ControlPoint> = match (&c, awas) {
-            (Ok(c), false) => vsaut(k, l).and_then(|d| ControlPoint::new(&d, c).ok()).into_iter().collect(),
-            (Ok(c), true) => Awas::new(AwasParams { spring_constant: k, rest_state: l }).ok()
+        let qp = QuadraticSpringParams { spring_constant: k, pulley_radius: l };
+        let points: Vec<ControlPoint> = match (&c, kind % 4) {
+            (Ok(c), 0) => vsaut(k, l).and_then(|d| ControlPoint::new(&d, c).ok()).into_iter().collect(),
+            (Ok(c), 1) => Awas::new(AwasParams { spring_constant: k, rest_state: l }).ok()
                 .and_then(|d| ControlPoint::new(&d, c).ok()).into_iter().collect(),
+            // designs III and IV: A has full rank, so the energy-efficient laws give NoKernel
+            (Ok(c), 2) => Antagonistic::new(qp).ok().and_then(|d| ControlPoint::new(&d, c).ok()).into_iter().collect(),
+            (Ok(c), _) => Vsj::new(qp).ok().and_then(|d| ControlPoint::new(&d, c).ok()).into_iter().collect(),
             _ => vec![],
         };
         for p in &points {

@@ -309,7 +309,18 @@ pub trait VsaDesign {
     #[track_caller]
     fn dirac_structure(&self, c: &Configuration) -> Result<phs_core::DiracStructure> {
         let (a, b) = self.jacobians(c)?;
-        let bm = DMatrix::from_column_slice(b.len(), 1, b.as_slice());
+        let mut bm = DMatrix::from_column_slice(b.len(), 1, b.as_slice());
+        let mut a = a;
+        // Entries 80 orders of magnitude below the largest are set to 0 (far below round-off;
+        // ordinary (A, B) are passed unchanged): mixed with it they made phs-core's SVD
+        // produce NaN and panic ("Singular value was NaN"), e.g. A = [1 0 0], B = −9e144.
+        let amax = a.amax().max(bm.amax());
+        let flush = crate::linalg::FLUSH_RELATIVE * amax;
+        for x in a.iter_mut().chain(bm.iter_mut()) {
+            if x.abs() < flush {
+                *x = 0.0;
+            }
+        }
         Ok(phs_core::vsa_hybrid(&a, &bm)?)
     }
 

@@ -18,8 +18,11 @@ pub(crate) const DECOMPOSITION_MAX_ITERATIONS: usize = 10_000;
 const RESCALE_EXPONENT: i32 = 500;
 
 /// Relative magnitude (to the largest entry) below which an entry is flushed to zero: such
-/// entries are 135 orders of magnitude below round-off and can turn Givens rotations into NaN.
-const FLUSH_RELATIVE: f64 = 1e-150;
+/// entries are 64 orders of magnitude below round-off (and 70 below the rank tolerances), so
+/// no decision changes, but their products inside the QR sweeps underflow and turn Givens
+/// rotations into NaN (nalgebra then panics "Singular value was NaN"; 1e-150 was not enough:
+/// entries 1 and 1e-145 in one matrix still did it).
+pub(crate) const FLUSH_RELATIVE: f64 = 1e-80;
 
 /// `(m / s, s)` with `s = max|m_ij|` when that is beyond `2^±RESCALE_EXPONENT`, else
 /// `(m, 1)`; entries below `FLUSH_RELATIVE · max|m_ij|` set to zero.
@@ -103,4 +106,50 @@ fn check_input(m: &DMatrix<f64>) -> Result<()> {
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn config() -> ProptestConfig {
+        ProptestConfig {
+            cases: 4000,
+            failure_persistence: None,
+            rng_algorithm: prop::test_runner::RngAlgorithm::ChaCha,
+            rng_seed: prop::test_runner::RngSeed::Fixed(0x11_4a_19),
+            ..ProptestConfig::default()
+        }
+    }
+
+    /// An entry of any magnitude `±10^[−320, 308]` or an exact zero.
+    fn entry() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            1 => Just(0.0),
+            1 => Just(1.0),
+            4 => (-320.0..308.0f64, any::<bool>()).prop_map(|(e, neg)| {
+                let v = 10f64.powf(e);
+                if neg { -v } else { v }
+            }),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(config())]
+
+        /// Matrices mixing wildly different magnitudes never panic and never give NaN.
+        #[test]
+        fn decompositions_of_mixed_magnitudes(rows in 1usize..4, cols in 1usize..4, v in prop::collection::vec(entry(), 9)) {
+            let m = DMatrix::from_iterator(rows, cols, v.iter().copied().cycle().take(rows * cols));
+            if let Ok((svd, scale)) = svd(&m, true, true) {
+                prop_assert!(svd.singular_values.iter().all(|x| x.is_finite() && *x >= 0.0));
+                prop_assert!(scale.is_finite() && scale > 0.0);
+            }
+            let sq = DMatrix::from_iterator(rows, rows, v.iter().copied().cycle().take(rows * rows));
+            if let Ok(e) = symmetric_eigenvalues(&sq) {
+                prop_assert!(e.iter().all(|x| x.is_finite()));
+            }
+        }
+    }
 }

@@ -309,7 +309,7 @@ proptest! {
         let _ = (printed::awas_s(a, b, c, d), printed::awas_a(a, b, c), printed::awas_b(a, b, c));
         let _ = (printed::quadratic_sb(a, b, c), printed::quadratic_dh_b(a, b, c), printed::vsj_sq_b(a, b, c, d, e, a));
         let _ = printed::stiffness_eq_3_24(&[a, b], &DMatrix::from_element(2, 2, c));
-        if [a, b, c, d].iter().all(|v| v.abs() < 1e10 && v.abs() > 1e-10) {
+        if [a, b, c, d, e].iter().all(|v| v.abs() < 1e10 && v.abs() > 1e-10) {
             prop_assert!(printed::vsaut_force(a, b, c, d, e.clamp(-1.0, 1.0)).is_finite());
             prop_assert!(printed::antagonistic_stiffness(a, b, c, d).is_finite());
         }
@@ -338,6 +338,27 @@ proptest! {
             prop_assert!(s.stiffness_change.cheapest_path.is_none_or(f64::is_finite));
             prop_assert!(s.curves.iter().all(|c| c.stiffness.is_finite()
                 && c.points.iter().all(|p| p.force.is_finite() && p.deflection.is_finite())));
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(config(64))]
+
+    #[test]
+    fn datasheet_of_degenerate_user_designs(
+        dof in 0usize..4, springs in 0usize..4, k in wild(), sqrt_energy in any::<bool>(),
+        grid in 2usize..4, r_guess in wild(), held_load in wild(),
+    ) {
+        let d = User { dof, springs, k, sqrt_energy };
+        let spec = DatasheetSpec {
+            q_box: vec![(0.1, 1.0); dof],
+            grid, r_guess, held_load, presets: 2, max_deflection: 0.1, curve_points: 3, path_points: 3,
+        };
+        if let Ok(s) = datasheet(&d, &spec) {
+            prop_assert!(finite(&[s.stiffness_min, s.stiffness_max, s.max_elastic_energy,
+                                  s.stiffness_change.net_energy]));
+            prop_assert!(s.valid_points >= 1);
         }
     }
 }
@@ -398,4 +419,26 @@ fn overflowing_control_rate_is_typed_error() {
     let c = d.sample_configuration([0.3, 0.6, 0.2]).expect("valid");
     let r = power_flows(&d, &c, &DVector::from_vec(vec![0.0, f64::MAX]));
     assert!(matches!(r, Err(Error::NonFiniteDerived { .. })), "{r:?}");
+}
+
+/// Regression (found with 30 000 cases and another seed): `(A, B) = ([1 0 0], −9.07e144)` made
+/// phs-core's SVD inside `vsa_hybrid` produce NaN and panic ("Singular value was NaN");
+/// `dirac_structure` now flushes entries 80 orders below the largest before handing them over.
+#[test]
+fn dirac_structure_of_mixed_magnitudes_does_not_panic() {
+    let d = User {
+        dof: 3,
+        springs: 1,
+        k: 0.0,
+        sqrt_energy: false,
+    };
+    let c = Configuration::new(&[-9.073314915846835e144, 0.0, 0.0], 1.0).expect("finite");
+    // A = [1 0 0] is 145 orders below B and flushed: phs-core then reports the flushed hybrid
+    // form as rank deficient (a typed outcome, no panic)
+    match d.dirac_structure(&c) {
+        Ok(ds) => {
+            assert!(finite(ds.flow_matrix().as_slice()) && finite(ds.effort_matrix().as_slice()))
+        }
+        Err(e) => assert!(matches!(e, Error::Phs(_)), "{e:?}"),
+    }
 }
