@@ -88,10 +88,20 @@ impl Design {
 
     /// The hexapod of `concept` with this design (open-loop tripod, phase oscillators).
     pub(super) fn hexapod(&self, concept: LegConcept) -> hexapod_cpg::Result<Hexapod> {
+        self.hexapod_with(concept, |_| {})
+    }
+
+    /// As [`Design::hexapod`], with a last `edit` of the parameters (a sensitivity check).
+    pub(super) fn hexapod_with(
+        &self,
+        concept: LegConcept,
+        edit: impl FnOnce(&mut HexapodParams),
+    ) -> hexapod_cpg::Result<Hexapod> {
         let mut p = HexapodParams::new(concept);
         p.leg_stiffness = self.stiffness;
         p.servo.kp *= self.gain;
         p.servo.kd *= self.gain;
+        edit(&mut p);
         let map = HipMap {
             lift_ratio: self.lift_ratio,
             ..HipMap::hexapod_default()
@@ -355,43 +365,56 @@ fn tripod(ctx: &Ctx) -> Result<ChapterPart> {
             cells.iter().map(|c| c.fell_at).collect::<Vec<_>>()
         ),
     ));
-    // Sensitivity to the friction regularisation (docs/models/hexapod.md): halve v_s.
+    // Sensitivity to the friction regularisation (docs/models/hexapod.md): halve v_s, for
+    // concepts 1 and 2 at the nominal cell (a concept that falls in both versions gives no
+    // velocity; one whose fall outcome changes counts as an infinite change)
     let err = |e: hexapod_cpg::Error| HarnessError::experiment(id, e);
-    let mut p = HexapodParams::new(LegConcept::Slip);
-    p.leg_stiffness = NOMINAL_K;
-    p.contact.slip_velocity *= 0.5;
-    let hex = Hexapod::new(
-        p,
-        OscillatorModel::Phase,
-        CpgParams::default(),
-        CpgCommand::new(NOMINAL_F, AMPLITUDE, Gait::Tripod).map_err(err)?,
-        HipMap::hexapod_default(),
-    )
-    .map_err(err)?;
-    let v_half = hex
-        .run(&opts)
-        .map_err(err)?
-        .metrics
-        .map(|m| m.forward_velocity);
-    let v_nom = cells[0].metrics.map(|m| m.forward_velocity);
-    let rel = match (v_nom, v_half) {
-        (Some(a), Some(b)) => (b - a).abs() / a.abs().max(1e-3),
-        _ => f64::INFINITY,
-    };
+    let halved: Vec<Option<f64>> = [LegConcept::Slip, LegConcept::Insect]
+        .par_iter()
+        .map(|&c| {
+            let hex = Design::NOMINAL
+                .hexapod_with(c, |p| p.contact.slip_velocity *= 0.5)
+                .map_err(err)?;
+            Ok(hex
+                .run(&opts)
+                .map_err(err)?
+                .metrics
+                .map(|m| m.forward_velocity))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let mut rel = f64::NAN;
+    let mut pairs = Vec::new();
+    for (c, v_half) in cells.iter().zip(&halved) {
+        let v_nom = c.metrics.map(|m| m.forward_velocity);
+        let r = match (v_nom, *v_half) {
+            (Some(a), Some(b)) => (b - a).abs() / a.abs().max(1e-3),
+            (None, None) => f64::NAN,
+            _ => f64::INFINITY,
+        };
+        if !r.is_nan() {
+            rel = if rel.is_nan() { r } else { rel.max(r) };
+        }
+        pairs.push(format!(
+            "concept {}: {v_nom:?} → {v_half:?} m/s",
+            c.concept.number()
+        ));
+    }
     /// Bound (ours): a modelling detail the report leaves open should move the speed by < 20 %.
     const SENSITIVITY_BOUND: f64 = 0.2;
     part.claims.push(Claim::at_most(
         "ch2.hexapod_tripod.sensitivity_slip_velocity",
         2,
-        "concept 1's forward velocity changes by less than 20 % when the friction regularisation \
-         velocity v_s is halved (0.05 → 0.025 m/s)",
+        "the forward velocity of concepts 1 and 2 changes by less than 20 % when the friction \
+         regularisation velocity v_s is halved (0.05 → 0.025 m/s)",
         rel,
         SENSITIVITY_BOUND,
         "",
         format!(
-            "Relative change of the velocity at k_leg = {NOMINAL_K} N/m, ν = {NOMINAL_F} Hz: \
-             {v_nom:?} → {v_half:?} m/s (None = fell). The regularised Coulomb law replaces \
-             stick–slip (docs/models/hexapod.md)."
+            "ours = the largest relative change of the velocity at k_leg = {NOMINAL_K} N/m, ν = \
+             {NOMINAL_F} Hz over the concepts that stand in both versions (a changed fall outcome \
+             counts as infinite): {} (None = fell). The regularised Coulomb law replaces \
+             stick–slip (docs/models/hexapod.md).",
+            pairs.join("; ")
         ),
     ));
     part.snapshots

@@ -434,6 +434,52 @@ fn claims(
             b.admissible()
         ),
     ));
+    // the energy and efficiency claims of the report at the designed gaits
+    let (ea, eb) = (
+        a.metrics.map(|m| m.energy_per_stance),
+        b.metrics.map(|m| m.energy_per_stance),
+    );
+    part.claims.push(Claim::qualitative(
+        format!("{ID}.concept_2_more_energy_per_stance"),
+        2,
+        "the energy consumed at each tripod stance phase is higher for concept 2, at concept 1's \
+         chosen design",
+        matches!((ea, eb), (Some(a), Some(b)) if b > a),
+        match (ea, eb) {
+            (Some(a), Some(b)) if a > 0.0 => Some(b / a),
+            _ => None,
+        },
+        "",
+        format!(
+            "ours = W⁺ per stance of concept 2 / concept 1, both with concept 1's chosen design: \
+             {ea:?} vs {eb:?} J (None = fell). The grid's claim uses the nominal gait."
+        ),
+    ));
+    let eps: Vec<f64> = cache
+        .iter()
+        .filter(|r| r.admissible())
+        .filter_map(|r| r.metrics.map(|m| m.specific_resistance))
+        .collect();
+    let inside = eps.iter().filter(|e| (1.0..=4.0).contains(*e)).count();
+    let (lo, hi) = eps
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &e| {
+            (a.min(e), b.max(e))
+        });
+    part.claims.push(Claim::qualitative(
+        format!("{ID}.specific_resistance_1_to_4"),
+        2,
+        "the specific resistance was within a range of 1 to 4, over the admissible runs of the \
+         design study (both concepts)",
+        !eps.is_empty() && inside == eps.len(),
+        Some(inside as f64 / eps.len().max(1) as f64),
+        "",
+        format!(
+            "ours = fraction of the {} admissible runs with 1 ≤ ε ≤ 4 (ε = W⁺/(m g d)); our range \
+             {lo:.2}–{hi:.2}: how the grid's ε claim depends on the gait parameters.",
+            eps.len()
+        ),
+    ));
     // sensitivity: does the "above 2 m/s" verdict depend on each parameter?
     for s in stages {
         let n = s.concept.number();
