@@ -28,8 +28,8 @@ use crate::flow::{
 };
 
 /// Why a stride failed (a typed outcome, not an error).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
-#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum FailureMode {
     /// The walker fell (hip reached the ground, or another model-defined fall guard fired).
     Fell,

@@ -5,7 +5,7 @@
 //! JSON carries every field, and the constructor rebuilds the same value from it.
 #![cfg(feature = "serde")]
 
-use gait_limit_cycle::compliant::{CompliantParams, HuntCrossley};
+use gait_limit_cycle::compliant::{CompliantParams, CompliantWalker, HuntCrossley};
 use gait_limit_cycle::{
     CompassParams, Lienard, LienardDomain, LurieOscillator, VanDerPol, check_lienard,
 };
@@ -28,6 +28,8 @@ fn presets_round_trip() {
 
     let compliant = CompliantParams::report_d5_1(0.05).unwrap();
     assert_eq!(json_round_trip(&compliant), compliant);
+    let walker = CompliantWalker::new(compliant);
+    assert_eq!(json_round_trip(&walker), walker);
 }
 
 #[test]

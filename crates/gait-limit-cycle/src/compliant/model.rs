@@ -77,7 +77,8 @@ pub struct FootState {
 /// α_i column in s: rolling). With rigid legs ℓ_i ≡ L (the ℓ rows of the mass matrix are the
 /// identity with zero force). Extra states: δ_i (tangential anchor), and the quadratures
 /// `W_n, W_t, D_n, D_leg` of the energy ledger ([`I_WN`] …).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CompliantWalker {
     p: CompliantParams,
 }

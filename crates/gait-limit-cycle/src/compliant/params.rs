@@ -14,8 +14,8 @@ pub const TANGENTIAL_REFERENCE_DEPTH: f64 = 1e-5;
 ///
 /// The `max(0, ·)` is the no-adhesion choice (see `docs/models/compliant-walker.md`): while the
 /// foot separates faster than `K/λ` the Hunt–Crossley force would pull it into the ground.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct HuntCrossley {
     /// Elastic constant K (N/mⁿ).
     pub stiffness: f64,
@@ -88,8 +88,8 @@ impl HuntCrossley {
 ///
 /// `v_s = ẋ_F + r α̇` is the slip velocity of the foot's material contact point (foot centre
 /// velocity plus rolling), `z` the penetration.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum TangentialLaw {
     /// A tangential spring–damper anchored at touchdown (`δ = ∫ v_s dt` since touchdown),
     /// with Hunt–Crossley-like scaling by the penetration, so it vanishes with the normal
@@ -134,8 +134,8 @@ impl TangentialLaw {
 /// F_leg = −k (ℓ − L) − D ℓ̇,     K_scaled = k L / ((M + m) g),
 /// ζ_st = D / (2 √((M + m) k)),   ζ_sw = D / (2 √(m k))                         (2.5)
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LegSpring {
     /// Spring stiffness k (N/m).
     pub stiffness: f64,
@@ -144,8 +144,8 @@ pub struct LegSpring {
 }
 
 /// Parameters of the compliant-contact compass walker.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CompliantParams {
     /// Hip mass M (kg).
     pub hip_mass: f64,

@@ -374,7 +374,8 @@ pub fn find_cycle(
 }
 
 /// Outcome of a convergence trial ([`converges`]).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Trial {
     /// Whether the walker reached the cycle (`‖(θ, θ̇) − (θ*, θ̇*)‖∞ ≤ tol` at a section).
     pub converged: bool,

@@ -11,7 +11,8 @@ use crate::hybrid::FailureMode;
 use crate::walkers::min_strike_angle;
 
 /// Integration method of a compliant stride.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Integrator {
     /// Explicit Dormand–Prince 5(4) (`phs_core::ode::Dopri5`).
     Dopri5,
@@ -70,7 +71,8 @@ impl Default for CompliantOptions {
 }
 
 /// Contact mode of the swing foot during a stride.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum SwingMode {
     /// Trailing foot of the double support that started the stride: contact enabled (on the
     /// ground level it stood on) until its first lift-off.
@@ -106,7 +108,8 @@ pub struct StrideStart {
 /// ΔH = W_n + W_t − D_leg            (H = T + V_g + V_leg; W: work of contact forces on the walker)
 /// W_n = −ΔV_c − D_n                 (V_c = Σ K z^{n+1}/(n+1): elastic energy in the ground)
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct StepLedger {
     /// Mechanical energy at the stride start and end, same frame (J).
     pub h_start: f64,
