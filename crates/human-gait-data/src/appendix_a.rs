@@ -31,7 +31,7 @@
 
 use std::path::Path;
 
-use crate::error::{Error, Result, ensure_positive};
+use crate::error::{Error, Result, ensure_finite, ensure_positive};
 use crate::record::{GaitEvents, GaitRecord, JointSeries, derivative};
 use crate::table::HeaderTable;
 
@@ -240,7 +240,8 @@ impl AppendixATrial {
     /// [`Error::NonMonotonicTime`] for frames or times that do not increase,
     /// [`Error::FrameMismatch`] when A.1/A.5/A.7 do not cover the frames of A.4,
     /// [`Error::TimeColumnMismatch`] when the `TIME` column disagrees with `frame / rate` by more
-    /// than [`TIME_COLUMN_TOLERANCE_S`].
+    /// than [`TIME_COLUMN_TOLERANCE_S`]; [`Error::NonFinite`] when a converted value overflows
+    /// (a body mass near the subnormal range, cells near `f64::MAX`).
     pub fn from_texts(texts: AppendixATexts<'_>, params: TrialParams) -> Result<Self> {
         let params = TrialParams::new(params.body_mass_kg, params.sample_rate_hz)?;
         let m = params.body_mass_kg;
@@ -300,7 +301,7 @@ impl AppendixATrial {
             published_power_w_per_kg: ankle_p,
         };
         let cm = 0.01;
-        Ok(Self {
+        let trial = Self {
             params,
             time_s,
             knee,
@@ -311,7 +312,48 @@ impl AppendixATrial {
             heel_y_m: scaled(a1.numbers(&["RIGHT HEEL", "Y"])?, cm),
             toe_x_m: scaled(a1.numbers(&["RIGHT TOE", "X"])?, cm),
             frames,
-        })
+        };
+        trial.check_finite()?;
+        Ok(trial)
+    }
+
+    /// Every converted series is finite: the cells are, but a body mass near the subnormal
+    /// range (1/m = ∞) or cells near `f64::MAX` overflow in the per-kg scaling and the
+    /// velocity differences (∞ inside `Ok` before this check).
+    fn check_finite(&self) -> Result<()> {
+        let series: [(&'static str, &[f64]); 14] = [
+            ("time (s)", &self.time_s),
+            ("knee angle (rad)", &self.knee.angle_rad),
+            (
+                "knee segment velocity (rad/s)",
+                &self.knee.segment_velocity_rad_s,
+            ),
+            ("knee moment (N·m/kg)", &self.knee.moment_n_m_per_kg),
+            ("ankle angle (rad)", &self.ankle.angle_rad),
+            (
+                "ankle segment velocity (rad/s)",
+                &self.ankle.segment_velocity_rad_s,
+            ),
+            ("ankle moment (N·m/kg)", &self.ankle.moment_n_m_per_kg),
+            ("vertical GRF (N/kg)", &self.vertical_grf_n_per_kg),
+            ("hip x (m)", &self.hip_x_m),
+            ("heel x (m)", &self.heel_x_m),
+            ("heel y (m)", &self.heel_y_m),
+            ("toe x (m)", &self.toe_x_m),
+            ("knee velocity (rad/s)", &self.knee.velocity_rad_s),
+            ("ankle velocity (rad/s)", &self.ankle.velocity_rad_s),
+        ];
+        for (name, v) in series {
+            for &x in v {
+                ensure_finite(name, x)?;
+            }
+        }
+        for j in [&self.knee, &self.ankle] {
+            for &x in j.published_power_w_per_kg.iter().flatten() {
+                ensure_finite("published power (W/kg)", x)?;
+            }
+        }
+        Ok(())
     }
 
     /// Trial parameters.

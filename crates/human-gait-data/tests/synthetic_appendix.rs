@@ -371,5 +371,26 @@ mod mangled {
                 }
             }
         }
+
+        /// Valid tables with wild trial parameters (the public fields of `TrialParams`
+        /// bypass `new`; `from_texts` re-validates them): a typed error or a finite trial.
+        #[test]
+        fn wild_trial_parameters(
+            mass in prop_oneof![Just(MASS), Just(5e-324), Just(1e308), Just(0.0), Just(-1.0), Just(f64::NAN), Just(f64::INFINITY)],
+            rate in prop_oneof![Just(1.0 / DT), Just(5e-324), Just(1e308), Just(0.0), Just(f64::NAN), Just(f64::INFINITY)],
+        ) {
+            let params = TrialParams { body_mass_kg: mass, sample_rate_hz: rate };
+            let (a1, a3, a4, a5, a7) = (a1(), a3(), a4(), a5(), a7());
+            let texts = AppendixATexts { a1: &a1, a3: &a3, a4: &a4, a5: &a5, a7: Some(&a7) };
+            if let Ok(tr) = AppendixATrial::from_texts(texts, params) {
+                prop_assert!(tr.time_s().iter().all(|t| t.is_finite()));
+                prop_assert!(tr.time_s().windows(2).all(|w| w[1] > w[0]));
+                for j in [tr.knee(), tr.ankle()] {
+                    prop_assert!(j.moment_n_m_per_kg.iter().all(|x| x.is_finite()));
+                    prop_assert!(j.computed_power_w_per_kg().iter().all(|x| x.is_finite()));
+                }
+                prop_assert!(tr.vertical_grf_n_per_kg().iter().all(|x| x.is_finite()));
+            }
+        }
     }
 }
