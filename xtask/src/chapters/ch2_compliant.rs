@@ -598,6 +598,31 @@ fn table_2_1(ctx: &Ctx) -> Result<ChapterPart> {
                  eigenvalue −0.5177 at γ = 0.018 although it calls that gait period-two."
         ),
     ));
+    let at_018 = slopes
+        .iter()
+        .zip(&cycles)
+        .find(|(g, _)| **g == 0.018)
+        .map(|(_, (_, c, r))| (c.fixed_point.eigenvalues[0].re, r.eigenvalues[0].re));
+    part.claims.push(Claim::erratum(
+        2,
+        "compliant_table_2_1_stable_at_0_018",
+        "Table 2.1: stable eigenvalues (−0.5177, −0.0007) at γ = 0.018, a slope the text places \
+         in the period-two range (0.0157 < γ < 0.022)",
+        "the period-one cycle beyond its period doubling has a multiplier below −1 (unstable)",
+        match at_018 {
+            Some((c, r)) => format!(
+                "A period doubling is a multiplier crossing −1, so the period-one fixed point at \
+                 γ = 0.018 cannot have |λ| < 1 if the gait there is period-two. Ours at 0.018: \
+                 dominant multiplier {c:.4} (compliant ground), {r:.4} (rigid contact). See \
+                 docs/errata/compliant-walker.md."
+            ),
+            None => "A period doubling is a multiplier crossing −1, so the period-one fixed \
+                     point at γ = 0.018 cannot be stable if the gait there is period-two \
+                     (γ = 0.018 is computed in the full run only). See \
+                     docs/errata/compliant-walker.md."
+                .to_string(),
+        },
+    ));
     part.tables.push(DataTable::new(
         "compliant_table_2_1",
         &[
@@ -1906,7 +1931,7 @@ fn stiffness_schedule(ctx: &Ctx) -> Result<ChapterPart> {
     let mut part = ChapterPart::new();
     let slopes: Vec<f64> = ctx.pick(vec![0.009, 0.011], vec![0.005, 0.007, 0.009, 0.011, 0.013]);
     let mids: Vec<f64> = ctx.pick(vec![], vec![0.006, 0.008, 0.010, 0.012]);
-    let ks: Vec<f64> = ctx.pick(vec![226.0], vec![68.0, 102.0, 150.0, 226.0]);
+    let ks: Vec<f64> = ctx.pick(vec![226.0], vec![68.0, 102.0, 150.0, 226.0, 320.0]);
     // phase 1: the (γ, K) grid and the rigid-leg reference
     let jobs: Vec<(f64, Option<f64>)> = slopes
         .iter()
