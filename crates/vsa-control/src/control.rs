@@ -274,6 +274,9 @@ impl KernelSplit {
     }
 
     /// Component of `x` in `D`, `a² a²ᵀ x`.
+    ///
+    /// # Panics
+    /// If `x` does not have `n` entries (a programmer error).
     pub fn complement_part(&self, x: &DVector<f64>) -> DVector<f64> {
         &self.complement * (self.complement.transpose() * x)
     }

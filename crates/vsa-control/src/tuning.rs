@@ -359,7 +359,7 @@ pub struct MotorState {
 }
 
 impl MotorState {
-    /// Mechanical motor power T_M θ̇ (W).
+    /// Mechanical motor power T_M θ̇ (W); plain product of the (public) fields.
     pub fn power(&self) -> f64 {
         self.torque * self.theta_dot
     }
@@ -732,12 +732,15 @@ pub struct MotionEnergy {
 }
 
 impl MotionEnergy {
-    /// Total consumption under the DC model without regeneration plus the stiffness actuator.
+    /// Total consumption under the DC model without regeneration plus the stiffness actuator
+    /// (a plain sum of the public fields; finite for a [`motion_energy`] result unless it
+    /// overflows).
     pub fn total_consumption(&self) -> f64 {
         self.motor_electrical + self.stiffness_consumption
     }
 
-    /// Total mechanical measure (negative work lost), main and stiffness actuators.
+    /// Total mechanical measure (negative work lost), main and stiffness actuators (a plain sum,
+    /// as [`Self::total_consumption`]).
     pub fn total_mechanical(&self) -> f64 {
         self.motor_abs_work + self.stiffness_abs_work
     }

@@ -46,11 +46,17 @@ pub struct MFrame {
 
 impl MFrame {
     /// `b∥` (m).
+    ///
+    /// # Panics
+    /// If `s_b` has no column (impossible for a frame from [`m_frame`]; the fields are public).
     pub fn b_parallel(&self) -> DVector<f64> {
         self.s_b.column(0).into_owned()
     }
 
     /// `b⊥` (m × (m − 1)); empty for a single spring.
+    ///
+    /// # Panics
+    /// If `s_b` has no column (as [`Self::b_parallel`]).
     pub fn b_perp(&self) -> DMatrix<f64> {
         let m = self.s_b.nrows();
         self.s_b.columns(1, m - 1).into_owned()
