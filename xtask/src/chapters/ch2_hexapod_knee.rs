@@ -14,7 +14,7 @@ use phs_core::ode::{Direction, EventFunctions, Method, Record, SolverOptions, St
 
 use super::Experiment;
 use super::ch2_hexapod::{Design, par_runs, run_options};
-use crate::harness::plot::{Plot, panel};
+use crate::harness::plot::{Heatmap, Plot, panel};
 use crate::harness::{ChapterPart, Claim, Ctx, DataTable, Figure, HarnessError, Result, Snapshot};
 
 /// The experiments of this module.
@@ -520,13 +520,39 @@ fn internal(ctx: &Ctx) -> Result<ChapterPart> {
         "fig_hexapod_concept_3_internal",
         None,
         format!(
-            "Concept 3's internal oscillations (report §2.3.3 gives no figure): share of the \
+            "Concept 3 in the stiffness × frequency grid (report §2.3.3 gives no figure): forward \
+             velocity (grey: fell or flipped); share of the \
              passive leg-joint motion above {INTERNAL_BAND}ν (the gait's third harmonic) vs leg \
              stiffness, with concepts 1 and 2 at ν = {COMPARE_F} Hz; the frequency of the internal \
              peak with a √k reference; RMS relative motion of the lateral joint, knee and foot \
              spring. Fallen runs are missing."
         ),
-        panel(&[p_frac.render(), p_freq.render(), p_rms.render()], 3),
+        panel(
+            &[
+                Heatmap::new(
+                    "Concept 3: forward velocity",
+                    "CPG frequency ν (Hz)",
+                    "log10 leg stiffness k_leg (N/m)",
+                    fs.clone(),
+                    ks.iter().map(|k| k.log10()).collect(),
+                    ks.iter()
+                        .map(|&k| {
+                            fs.iter()
+                                .map(|&f| {
+                                    get(LegConcept::Knee, k, f).map_or(f64::NAN, |x| x.velocity)
+                                })
+                                .collect()
+                        })
+                        .collect(),
+                )
+                .z_label("v (m/s)")
+                .render(),
+                p_frac.render(),
+                p_freq.render(),
+                p_rms.render(),
+            ],
+            2,
+        ),
     ));
     part.tables.push(DataTable::new(
         "hexapod_concept_3_internal",
