@@ -79,3 +79,48 @@ fn model_json_rebuilds_the_model_through_its_constructors() {
     .unwrap();
     assert_eq!(rebuilt, sys);
 }
+
+mod finite_numbers {
+    use phs_core::ode::Tolerances;
+    use proptest::prelude::*;
+
+    fn config() -> ProptestConfig {
+        ProptestConfig {
+            cases: 256,
+            // deterministic: fixed seed, no persistence files
+            failure_persistence: None,
+            rng_algorithm: prop::test_runner::RngAlgorithm::ChaCha,
+            rng_seed: prop::test_runner::RngSeed::Fixed(0x5e7d_e5e7),
+            ..ProptestConfig::default()
+        }
+    }
+
+    /// Any finite f64: normal, subnormal, ±0 and the extremes.
+    fn finite() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            prop::num::f64::POSITIVE
+                | prop::num::f64::NEGATIVE
+                | prop::num::f64::NORMAL
+                | prop::num::f64::SUBNORMAL
+                | prop::num::f64::ZERO,
+            Just(f64::MAX),
+            Just(f64::MIN_POSITIVE),
+            Just(-f64::MAX),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(config())]
+
+        /// The JSON text of every finite number reads back to the same bits (serde_json's
+        /// shortest round-tripping output with its exact `float_roundtrip` parser), so the
+        /// equality asserted by the round-trip tests is bitwise, not approximate.
+        #[test]
+        fn finite_fields_round_trip_bitwise(rtol in finite(), atol in finite()) {
+            let t = Tolerances { rtol, atol };
+            let back: Tolerances = serde_json::from_str(&serde_json::to_string(&t).unwrap()).unwrap();
+            prop_assert_eq!(back.rtol.to_bits(), rtol.to_bits());
+            prop_assert_eq!(back.atol.to_bits(), atol.to_bits());
+        }
+    }
+}
