@@ -729,7 +729,7 @@ fn claims<'a>(
         !pairs.is_empty() && e2 > e1,
         Some(e2 / e1),
         "",
-        format!("ours = mean W⁺ per stance of concept 2 / concept 1 over the {} cells where both ran ({e1:.3} J vs {e2:.3} J).", pairs.len()),
+        format!("ours = mean W⁺ per stance of concept 2 / concept 1 over the {} cells where both ran (concept 1: {e1:.3} J, concept 2: {e2:.3} J).", pairs.len()),
     ));
     // more efficient at higher stiffness: at each frequency the stiffest and the softest
     // standing runs (the grid's extremes often fall)

@@ -625,3 +625,41 @@ fn slope(pts: &[(f64, f64)]) -> Option<f64> {
     let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
     (pts.len() >= 2 && sxx > 1e-12).then(|| sxy / sxx)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Round-off bound of the DFT and the least-squares slope on exact data.
+    const ROUND_OFF: f64 = 1e-9;
+
+    #[test]
+    fn spectrum_of_a_sinusoid_peaks_at_its_frequency() {
+        // 30 Hz plus an offset, 1.5 s at the experiment's sampling: bin k is at k/1.5 Hz
+        let n = 750;
+        let x: Vec<f64> = (0..n)
+            .map(|i| 0.3 + (std::f64::consts::TAU * 30.0 * i as f64 * SAMPLE_DT).sin())
+            .collect();
+        let s = spectrum(&x);
+        assert_eq!(s.len(), n / 2);
+        let peak = (0..s.len())
+            .max_by(|&a, &b| s[a].total_cmp(&s[b]))
+            .unwrap_or(0);
+        let df = 1.0 / (n as f64 * SAMPLE_DT);
+        assert!(((peak + 1) as f64 * df - 30.0).abs() < ROUND_OFF);
+        // the mean is removed: the power near 0 Hz is round-off
+        assert!(s[0] < ROUND_OFF * s[peak]);
+        // a Hann window leaks into the two neighbouring bins only (sidelobes < 1e-3)
+        let total: f64 = s.iter().sum();
+        let main: f64 = s[peak - 1..=peak + 1].iter().sum();
+        assert!(main / total > 0.999);
+    }
+
+    #[test]
+    fn rms_and_slope_on_exact_data() {
+        assert!((rms_about_mean(&[1.0, -1.0, 1.0, -1.0]) - 1.0).abs() < ROUND_OFF);
+        let pts: Vec<(f64, f64)> = (0..5).map(|i| (i as f64, 0.5 * i as f64 - 2.0)).collect();
+        assert!((slope(&pts).unwrap_or(f64::NAN) - 0.5).abs() < ROUND_OFF);
+        assert_eq!(slope(&[(1.0, 2.0), (1.0, 3.0)]), None);
+    }
+}

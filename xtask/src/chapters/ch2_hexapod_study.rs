@@ -235,16 +235,12 @@ fn study(ctx: &Ctx) -> Result<ChapterPart> {
                 .iter()
                 .map(|&v| lookup(&cache, c, param.set(design[ci], v)))
                 .collect();
-            // best admissible; ties keep the earlier grid value; none: keep the incumbent
-            let best = runs
+            let cands: Vec<(bool, Option<f64>)> = runs
                 .iter()
-                .filter(|r| r.admissible())
-                .fold(None::<&Run>, |b, r| match (b, r.velocity()) {
-                    (Some(b), Some(v)) if v <= b.velocity().unwrap_or(f64::NEG_INFINITY) => Some(b),
-                    _ => Some(r),
-                });
-            if let Some(b) = best {
-                design[ci] = b.design;
+                .map(|r| (r.admissible(), r.velocity()))
+                .collect();
+            if let Some(i) = best_index(&cands) {
+                design[ci] = runs[i].design;
             }
             stages.push(Stage {
                 param,
@@ -345,6 +341,21 @@ fn study(ctx: &Ctx) -> Result<ChapterPart> {
         3,
     ));
     Ok(part)
+}
+
+/// The design rule's choice among the runs of a sweep, given (admissible, velocity) in grid
+/// order: the fastest admissible run; ties keep the earlier grid value; `None` if no run is
+/// admissible (the stage then keeps the incumbent).
+fn best_index(cands: &[(bool, Option<f64>)]) -> Option<usize> {
+    let mut best: Option<(usize, f64)> = None;
+    for (i, c) in cands.iter().enumerate() {
+        if let (true, Some(v)) = *c
+            && best.is_none_or(|(_, b)| v > b)
+        {
+            best = Some((i, v));
+        }
+    }
+    best.map(|b| b.0)
 }
 
 fn describe(d: &Design) -> String {
@@ -621,4 +632,34 @@ fn table(part: &mut ChapterPart, stages: &[Stage], design: &[Design; 2]) {
         ],
         rows,
     ));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn design_rule_picks_the_fastest_admissible_run_and_keeps_ties_in_grid_order() {
+        // an inadmissible faster run is skipped; a fallen run has no velocity
+        let c = [
+            (true, Some(1.0)),
+            (false, Some(3.0)),
+            (true, None),
+            (true, Some(1.5)),
+        ];
+        assert_eq!(best_index(&c), Some(3));
+        // ties: the earlier grid value
+        assert_eq!(best_index(&[(true, Some(2.0)), (true, Some(2.0))]), Some(0));
+        // nothing admissible: no choice (the incumbent stays)
+        assert_eq!(best_index(&[(false, Some(2.0)), (true, None)]), None);
+    }
+
+    #[test]
+    fn every_parameter_sets_what_it_gets() {
+        let d = Design::NOMINAL;
+        for p in Param::ORDER {
+            let v = 1.25 * p.get(&d);
+            assert_eq!(p.get(&p.set(d, v)), v);
+        }
+    }
 }
