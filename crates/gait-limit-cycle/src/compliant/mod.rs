@@ -17,9 +17,11 @@
 //! # Ok::<(), gait_limit_cycle::Error>(())
 //! ```
 
+mod dynamics;
 mod model;
 mod params;
 mod section;
+mod sensitivity;
 mod stride;
 
 pub use model::{
@@ -32,7 +34,8 @@ pub use section::{
     CompliantCycle, CompliantMap, SectionCoords, Trial, WalkReport, converges, find_cycle,
     seed_from_rigid, walk,
 };
+pub use sensitivity::StrideSensitivity;
 pub use stride::{
     CompliantOptions, CompliantOutcome, CompliantStride, Integrator, RATIO_MIN_LOAD, SCUFF_LIMIT,
-    StepLedger, StrideStart, SwingMode,
+    SENSITIVITY_SUBSTEPS, StepLedger, StrideStart, SwingMode,
 };

@@ -185,66 +185,16 @@ impl CompliantWalker {
         mm
     }
 
-    /// Right-hand side of the full state (length [`DIM`]) under `setup`.
+    /// Right-hand side of the full state (length [`DIM`]) under `setup`: the dynamics of
+    /// `q, q̇, δ` (with rigid legs the ℓ rows are zero) and the ledger integrands
+    /// `[Σ F_n ẏ_F, Σ F_t v_s, Σ (F_n − K zⁿ) ż, Σ D ℓ̇²]` of [`I_WN`] … [`I_DLEG`]. The
+    /// integrators use the compact form without the constant and quadrature entries
+    /// (`docs/models/compliant-walker-numerics.md`).
+    ///
+    /// # Panics
+    /// If `x` or `dx` is shorter than [`DIM`].
     pub fn rhs(&self, x: &[f64], setup: &ContactSetup, dx: &mut [f64]) {
-        let (mh, m) = (self.p.hip_mass, self.p.foot_mass);
-        let g = self.gravity_vec();
-        let r = self.p.foot_radius;
-        let mm = self.mass_matrix(x);
-        let mut b = Vec6::zeros();
-        b[0] = (mh + 2.0 * m) * g.x;
-        b[1] = (mh + 2.0 * m) * g.y;
-        let compliant = self.compliant_legs();
-        let mut wn = 0.0;
-        let mut wt = 0.0;
-        let mut dn = 0.0;
-        let mut dleg = 0.0;
-        for i in 0..2 {
-            let (a, l) = (x[2 + i], x[4 + i]);
-            let (ad, ld) = (x[NQ + 2 + i], x[NQ + 4 + i]);
-            let (uu, up) = u(a);
-            let bias = 2.0 * ld * ad * up - l * ad * ad * uu;
-            let acc = g - bias;
-            // gravity and velocity-product terms of foot mass i (x_h, y_h rows: the foot's
-            // gravity is in b[0..2] already, add only its bias part there).
-            b[0] -= m * bias.x;
-            b[1] -= m * bias.y;
-            b[2 + i] += m * l * up.dot(&acc);
-            let f = self.foot(x, i, setup);
-            let fv = Vector2::new(f.tangential_force, f.normal_force);
-            b[0] += fv.x;
-            b[1] += fv.y;
-            b[2 + i] += l * up.dot(&fv) + r * fv.x;
-            if let (true, Some(leg)) = (compliant, self.p.leg) {
-                b[4 + i] += m * uu.dot(&acc) + uu.dot(&fv)
-                    - leg.stiffness * (l - self.p.leg_length)
-                    - leg.damping * ld;
-                dleg += leg.damping * ld * ld;
-            }
-            wn += f.normal_force * f.velocity[1];
-            wt += f.tangential_force * f.slip_velocity;
-            if f.normal_force > 0.0 || (setup.enabled[i] && f.penetration > 0.0) {
-                let c = &self.p.contact;
-                let zn = if c.exponent == 1.0 {
-                    f.penetration
-                } else {
-                    f.penetration.powf(c.exponent)
-                };
-                dn += (f.normal_force - c.stiffness * zn) * f.penetration_rate;
-            }
-            dx[I_DELTA + i] = f.slip_velocity;
-        }
-        // M is symmetric positive definite for M, m > 0 and ℓ > 0.
-        let qdd = match mm.cholesky() {
-            Some(ch) => ch.solve(&b),
-            None => Vec6::repeat(f64::NAN),
-        };
-        dx[..NQ].copy_from_slice(&x[NQ..2 * NQ]);
-        dx[NQ..2 * NQ].copy_from_slice(qdd.as_slice());
-        dx[I_WN] = wn;
-        dx[I_WT] = wt;
-        dx[I_DN] = dn;
-        dx[I_DLEG] = dleg;
+        self.rhs_full(x, setup, dx);
     }
 
     /// Mechanical energy H = T + V_gravity + V_leg springs (J) of state `x` (potential zero at

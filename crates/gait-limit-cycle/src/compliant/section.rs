@@ -3,9 +3,11 @@
 
 use nalgebra::DMatrix;
 
+use super::dynamics::Layout;
 use super::model::{CompliantWalker, DIM, I_DELTA, NQ};
 use super::stride::{CompliantOptions, CompliantOutcome, CompliantStride, StrideStart};
 use crate::error::Result;
+use crate::flow::central_difference_jacobian;
 use crate::hybrid::FailureMode;
 use crate::poincare::{MapOutcome, PoincareMap};
 
@@ -176,6 +178,58 @@ impl<'a> CompliantMap<'a> {
         self.walker.stride(&start, &self.opts)
     }
 
+    /// The image and the map Jacobian by sensitivities: the variational equations along the
+    /// stride with saltation at every contact event and the section-time correction
+    /// ([`CompliantWalker::stride_with_sensitivity`]), composed with the charts,
+    ///
+    /// ```text
+    /// DS(z) = D(project ∘ swap)(y(T)) · Φ · D(lift)(z)
+    /// ```
+    ///
+    /// (`Φ = ∂y(T)/∂y(0)` in the integrated coordinates; the chart Jacobians are central
+    /// differences of these algebraic maps, step ε^{1/3}, error ≈ 1e-10). For the reduced map
+    /// this is the `[θ, θ̇]` block of the full map's Jacobian.
+    ///
+    /// # Errors
+    /// Integrator errors; [`crate::Error::Singular`] for a tangential event crossing.
+    pub fn apply_with_sensitivity(&self, z: &[f64]) -> Result<MapOutcome> {
+        let coords = self.coords();
+        let lay = Layout::of(self.walker);
+        let (ny, r) = (lay.ny(), self.dim());
+        let start = coords.lift(&self.to_section(z));
+        let (outcome, sens) = self.walker.stride_with_sensitivity(&start, &self.opts)?;
+        let (s, sens) = match (outcome, sens) {
+            (CompliantOutcome::Step(s), Some(sens)) => (s, sens),
+            (CompliantOutcome::Failed { mode, .. }, _) => return Ok(MapOutcome::Failed { mode }),
+            (CompliantOutcome::Step(_), None) => unreachable!("sensitivity requested"),
+        };
+        let mut d_in = DMatrix::zeros(ny, r);
+        central_difference_jacobian(
+            |zz, y| lay.pack(&coords.lift(&self.to_section(zz)).x, y),
+            z,
+            &mut d_in,
+        );
+        let mut y_sec = vec![0.0; ny];
+        lay.pack(&s.x_section, &mut y_sec);
+        let mut d_out = DMatrix::zeros(r, ny);
+        central_difference_jacobian(
+            |yy, out| {
+                let mut x = s.x_section.clone();
+                lay.unpack(yy, &mut x);
+                let next = self.walker.swap(&x, start.next_ground);
+                out.copy_from_slice(&coords.project(&next.x)[..r]);
+            },
+            &y_sec,
+            &mut d_out,
+        );
+        let w = coords.project(&s.next.x);
+        Ok(MapOutcome::Step {
+            z: w[..r].to_vec(),
+            duration: s.duration,
+            jacobian: Some(d_out * sens.monodromy * d_in),
+        })
+    }
+
     fn image(&self, z: &[f64]) -> Result<std::result::Result<(Vec<f64>, f64), FailureMode>> {
         Ok(match self.stride(z)? {
             CompliantOutcome::Failed { mode, .. } => Err(mode),
@@ -197,21 +251,22 @@ impl PoincareMap for CompliantMap<'_> {
         }
     }
 
+    /// The image; with `jacobian` the central finite-difference Jacobian
+    /// ([`PoincareMap::jacobian_fd`]; the Jacobian by sensitivities is
+    /// [`CompliantMap::apply_with_sensitivity`], not yet converged in the impact, see
+    /// `docs/models/compliant-walker-numerics.md`).
     fn apply(&self, z: &[f64], jacobian: bool) -> Result<MapOutcome> {
         match self.image(z)? {
             Err(mode) => Ok(MapOutcome::Failed { mode }),
-            Ok((zn, duration)) => {
-                let jac = if jacobian {
+            Ok((zn, duration)) => Ok(MapOutcome::Step {
+                z: zn,
+                duration,
+                jacobian: if jacobian {
                     Some(self.jacobian_fd(z, 1.0)?)
                 } else {
                     None
-                };
-                Ok(MapOutcome::Step {
-                    z: zn,
-                    duration,
-                    jacobian: jac,
-                })
-            }
+                },
+            }),
         }
     }
 

@@ -1,11 +1,15 @@
 //! One stride of the compliant-contact walker: contact modes, foot scuffing, the Poincaré
 //! section at equal penetration, leg swap, and the per-step energy ledger.
 
+use nalgebra::DMatrix;
+use num_dual::{Dual64, DualNum};
 use phs_core::ode::{
     Direction, Dopri5, EventFunctions, OdeSystem, Radau5, SolverOptions, StepOutcome, Stepper,
 };
 
+use super::dynamics::{Layout, NY_MAX};
 use super::model::{CompliantWalker, ContactSetup, DIM, I_DELTA, I_DLEG, I_DN, I_WN, I_WT, NQ};
+use super::sensitivity::{SegmentNodes, StrideSensitivity, Variational};
 use crate::error::{Result, ensure_positive};
 use crate::hybrid::FailureMode;
 use crate::walkers::min_strike_angle;
@@ -199,6 +203,12 @@ pub enum CompliantOutcome {
 /// Normal load (N) above which `|F_t/F_n|` is recorded: 1 N ≈ 3 % of the weight.
 pub const RATIO_MIN_LOAD: f64 = 1.0;
 
+/// Parts into which each accepted forward step is split for the variational collocation
+/// ([`CompliantWalker::stride_with_sensitivity`]): the forward mesh is chosen for the forward
+/// solution, the variations need a finer one in the impacts (measured convergence in
+/// `docs/models/compliant-walker-numerics.md`).
+pub const SENSITIVITY_SUBSTEPS: usize = 8;
+
 /// Event indices.
 const EV_Z: usize = 0; // 0, 1: penetration of stance/swing foot (either direction)
 const EV_CLIP: usize = 2; // 2, 3: K + λ ż = 0 (no-adhesion kink)
@@ -206,6 +216,7 @@ const EV_ARM: usize = 4; // α_sw − α_st − φ_min (rising)
 const EV_SECTION: usize = 5; // z_sw − z_st (rising)
 const EV_FALL: usize = 6; // hip height − L/2 (falling)
 const EV_SCUFF: usize = 7; // α_sw − α_st − SCUFF_LIMIT φ_min (rising)
+const N_EVENTS: usize = 8;
 
 /// Multiple of the arming angle by which a scuffing swing foot must have emerged from the
 /// landing ground; later is [`FailureMode::Scuffed`] (the foot is stuck in an obstacle).
@@ -217,41 +228,74 @@ struct Phase<'a> {
     w: &'a CompliantWalker,
     setup: ContactSetup,
     phi_min: f64,
+    lay: Layout,
 }
 
 impl OdeSystem for Phase<'_> {
     fn dim(&self) -> usize {
-        DIM
+        self.lay.ny()
     }
-    fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
-        self.w.rhs(x, &self.setup, dx);
+    fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
+        self.w.rhs_compact(self.lay, &self.setup, y, dy);
+    }
+    fn jacobian(&self, _t: f64, y: &[f64], jac: &mut DMatrix<f64>) {
+        self.w
+            .jacobian_compact(self.lay, &self.setup, y, |i, j, v| jac[(i, j)] = v);
+    }
+}
+
+impl Phase<'_> {
+    /// The event functions at the compact state `y` (generic scalar, for their gradients).
+    fn event_values<D: DualNum<Primitive = f64> + Copy>(&self, y: &[D], g: &mut [D]) {
+        let p = self.w.params();
+        let c = &p.contact;
+        let r = p.foot_radius;
+        let nq = self.lay.nq;
+        let compliant = nq == 6;
+        let mut z = [D::from(0.0); 2];
+        for i in 0..2 {
+            let (s, co) = y[2 + i].sin_cos();
+            let (l, ld) = if compliant {
+                (y[4 + i], y[nq + 4 + i])
+            } else {
+                (D::from(p.leg_length), D::from(0.0))
+            };
+            let fy = y[1] - l * co;
+            // ẏ_F = ẏ_h + ℓ α̇ sin α − ℓ̇ cos α
+            let fyd = y[nq + 1] + l * y[nq + 2 + i] * s - ld * co;
+            z[i] = -fy + self.setup.ground[i] + r;
+            g[EV_Z + i] = z[i];
+            g[EV_CLIP + i] = -fyd * c.damping + c.stiffness;
+        }
+        g[EV_ARM] = y[3] - y[2] - self.phi_min;
+        g[EV_SECTION] = z[1] - z[0];
+        g[EV_FALL] = y[1] - self.setup.ground[0] - 0.5 * p.leg_length;
+        g[EV_SCUFF] = y[3] - y[2] - SCUFF_LIMIT * self.phi_min;
+    }
+
+    /// Gradient of event function `index` at `y` (one dual pass per coordinate).
+    fn event_gradient(&self, index: usize, y: &[f64], grad: &mut [f64]) {
+        let ny = self.lay.ny();
+        let mut yd = [Dual64::from(0.0); NY_MAX];
+        for (d, v) in yd.iter_mut().zip(y) {
+            *d = Dual64::from(*v);
+        }
+        let mut g = [Dual64::from(0.0); N_EVENTS];
+        for j in 0..ny {
+            yd[j].eps = 1.0;
+            self.event_values(&yd[..ny], &mut g);
+            yd[j].eps = 0.0;
+            grad[j] = g[index].eps;
+        }
     }
 }
 
 impl EventFunctions for Phase<'_> {
     fn count(&self) -> usize {
-        8
+        N_EVENTS
     }
-    fn eval(&self, _t: f64, x: &[f64], g: &mut [f64]) {
-        let p = self.w.params();
-        let c = &p.contact;
-        let r = p.foot_radius;
-        let mut z = [0.0; 2];
-        for i in 0..2 {
-            let a = x[2 + i];
-            let (s, co) = a.sin_cos();
-            let l = x[4 + i];
-            let fy = x[1] - l * co;
-            // ẏ_F = ẏ_h + ℓ α̇ sin α − ℓ̇ cos α
-            let fyd = x[NQ + 1] + l * x[NQ + 2 + i] * s - x[NQ + 4 + i] * co;
-            z[i] = self.setup.ground[i] + r - fy;
-            g[EV_Z + i] = z[i];
-            g[EV_CLIP + i] = c.stiffness - c.damping * fyd;
-        }
-        g[EV_ARM] = x[3] - x[2] - self.phi_min;
-        g[EV_SECTION] = z[1] - z[0];
-        g[EV_FALL] = x[1] - self.setup.ground[0] - 0.5 * p.leg_length;
-        g[EV_SCUFF] = x[3] - x[2] - SCUFF_LIMIT * self.phi_min;
+    fn eval(&self, _t: f64, y: &[f64], g: &mut [f64]) {
+        self.event_values(y, g);
     }
     fn direction(&self, i: usize) -> Direction {
         match i {
@@ -273,11 +317,15 @@ fn make_stepper<'a>(
         w: phase.w,
         setup: phase.setup,
         phi_min: phase.phi_min,
+        lay: phase.lay,
     };
     let t_end = opts.t_max.max(t + 1e-9);
+    let mut y = [0.0; NY_MAX];
+    let y = &mut y[..phase.lay.ny()];
+    phase.lay.pack(x, y);
     Ok(match opts.integrator {
-        Integrator::Dopri5 => Box::new(Dopri5::new(phase, ev, t, x, t_end, &opts.solver)?),
-        Integrator::Radau5 => Box::new(Radau5::new(phase, ev, t, x, t_end, &opts.solver)?),
+        Integrator::Dopri5 => Box::new(Dopri5::new(phase, ev, t, y, t_end, &opts.solver)?),
+        Integrator::Radau5 => Box::new(Radau5::new(phase, ev, t, y, t_end, &opts.solver)?),
     })
 }
 
@@ -320,8 +368,38 @@ impl CompliantWalker {
     /// # Panics
     /// If `start.x.len() != DIM`.
     pub fn stride(&self, start: &StrideStart, opts: &CompliantOptions) -> Result<CompliantOutcome> {
+        Ok(self.stride_impl(start, opts, false)?.0)
+    }
+
+    /// [`Self::stride`] with the variational equations integrated alongside: the sensitivity
+    /// of the state at the section to the state at the start, through every contact event
+    /// (saltation matrices) and the section time ([`StrideSensitivity`]). `None` for a
+    /// failed stride.
+    ///
+    /// # Errors
+    /// Integrator errors; [`crate::Error::Singular`] for an event crossed tangentially (zero
+    /// crossing speed: no saltation matrix).
+    ///
+    /// # Panics
+    /// If `start.x.len() != DIM`.
+    pub fn stride_with_sensitivity(
+        &self,
+        start: &StrideStart,
+        opts: &CompliantOptions,
+    ) -> Result<(CompliantOutcome, Option<StrideSensitivity>)> {
+        self.stride_impl(start, opts, true)
+    }
+
+    fn stride_impl(
+        &self,
+        start: &StrideStart,
+        opts: &CompliantOptions,
+        sensitivity: bool,
+    ) -> Result<(CompliantOutcome, Option<StrideSensitivity>)> {
         assert_eq!(start.x.len(), DIM, "state length must be DIM");
         let phi_min = self.arm_angle();
+        let lay = Layout::of(self);
+        let ny = lay.ny();
         // a trailing foot that is already off its ground starts the stride swinging
         let trailing = ContactSetup {
             ground: [0.0, start.trail_ground],
@@ -339,7 +417,7 @@ impl CompliantWalker {
         let setup0 = self.setup(mode, start);
         let h_start = self.energy(&x);
         let contact_start = self.contact_energy(&x, &setup0);
-        let mut t = 0.0;
+        let mut t;
         let mut samples = Vec::new();
         if opts.record {
             samples.push((0.0, x.clone()));
@@ -347,21 +425,42 @@ impl CompliantWalker {
         let (mut max_slip, mut max_ratio, mut max_fn) = (0.0_f64, 0.0_f64, 0.0_f64);
         let mut steps = 0;
         let mut liftoff = None;
-        let mut s = make_stepper(
-            Phase {
-                w: self,
-                setup: setup0,
-                phi_min,
-            },
-            t,
-            &x,
-            opts,
-        )?;
+        // ledger quadratures [W_n, W_t, D_n, D_leg], integrated over each accepted step
+        let mut ledger = [0.0; 4];
+        let mut nodes = SegmentNodes::new(ny);
+        let mut var = sensitivity.then(|| Variational::new(ny));
+        let phase = |setup: ContactSetup| Phase {
+            w: self,
+            setup,
+            phi_min,
+            lay,
+        };
+        let mut s = make_stepper(phase(setup0), 0.0, &x, opts)?;
+        let failed = |mode: FailureMode, t: f64, x: Vec<f64>| {
+            Ok((CompliantOutcome::Failed { mode, t, x }, None))
+        };
         loop {
             let setup = self.setup(mode, start);
             let o = s.step()?;
             t = s.t();
-            x.copy_from_slice(s.x());
+            // the accepted step [t0, t]: ledger quadrature and variational step on its nodes
+            nodes.fill(s.as_ref());
+            if nodes.h > 0.0 {
+                let q = nodes.quadrature(|y| self.ledger_integrands(lay, &setup, y));
+                for (l, v) in ledger.iter_mut().zip(q) {
+                    *l += v;
+                }
+                if let Some(var) = var.as_mut() {
+                    for k in 0..SENSITIVITY_SUBSTEPS {
+                        nodes.fill_part(s.as_ref(), k, SENSITIVITY_SUBSTEPS);
+                        var.step(&nodes, |y, jac| {
+                            self.jacobian_compact(lay, &setup, y, |i, j, v| jac[(i, j)] = v)
+                        })?;
+                    }
+                }
+            }
+            lay.unpack(s.x(), &mut x);
+            x[I_WN..I_WN + 4].copy_from_slice(&ledger);
             match o {
                 StepOutcome::Step => {
                     steps += 1;
@@ -379,68 +478,40 @@ impl CompliantWalker {
                         samples.push((t, x.clone()));
                     }
                 }
-                StepOutcome::ReachedEnd => {
-                    return Ok(CompliantOutcome::Failed {
-                        mode: FailureMode::Timeout,
-                        t,
-                        x,
-                    });
-                }
+                StepOutcome::ReachedEnd => return failed(FailureMode::Timeout, t, x),
                 StepOutcome::Event { index, .. } => {
                     let dir = s.last_events().last().map(|e| e.direction);
                     let mut rebuild = false;
                     let mut restart = false;
+                    let mut reset_delta = None;
                     match index {
-                        EV_FALL => {
-                            return Ok(CompliantOutcome::Failed {
-                                mode: FailureMode::Fell,
-                                t,
-                                x,
-                            });
-                        }
+                        EV_FALL => return failed(FailureMode::Fell, t, x),
                         EV_SECTION if mode == SwingMode::Armed => {
-                            let contact_end = self.contact_energy(&x, &setup);
-                            let h_end = self.energy(&x);
-                            let work_gravity = self.gravity_work(&start.x, &x);
-                            let ledger = StepLedger {
-                                h_start,
-                                h_end,
-                                work_normal: x[I_WN],
-                                work_tangential: x[I_WT],
-                                dissipated_normal: x[I_DN],
-                                dissipated_leg: x[I_DLEG],
-                                work_gravity,
-                                contact_start,
-                                contact_end,
+                            let sens = match var {
+                                Some(mut var) => {
+                                    let mut grad = [0.0; NY_MAX];
+                                    phase(setup).event_gradient(EV_SECTION, s.x(), &mut grad[..ny]);
+                                    let mut f = [0.0; NY_MAX];
+                                    self.rhs_compact(lay, &setup, s.x(), &mut f[..ny]);
+                                    var.section(&f[..ny], &grad[..ny])?;
+                                    Some(var.finish())
+                                }
+                                None => None,
                             };
-                            let f0 = self.foot(&x, 0, &setup);
-                            let f1 = self.foot(&x, 1, &setup);
-                            if opts.record {
-                                samples.push((t, x.clone()));
-                            }
-                            let next = self.swap(&x, start.next_ground);
-                            return Ok(CompliantOutcome::Step(Box::new(CompliantStride {
-                                duration: t,
-                                x_section: x,
-                                next,
-                                ledger,
-                                step_length: f1.centre[0] - f0.centre[0],
-                                max_slip,
-                                max_friction_ratio: max_ratio,
-                                max_normal_force: max_fn,
-                                samples,
+                            let stride = self.finish_stride(
+                                start,
+                                (t, x),
+                                &setup,
+                                (h_start, contact_start),
+                                (max_slip, max_ratio, max_fn),
+                                (samples, opts.record),
                                 steps,
                                 liftoff,
-                            })));
+                            );
+                            return Ok((CompliantOutcome::Step(Box::new(stride)), sens));
                         }
                         EV_ARM => match mode {
-                            SwingMode::Trailing => {
-                                return Ok(CompliantOutcome::Failed {
-                                    mode: FailureMode::Scuffed,
-                                    t,
-                                    x,
-                                });
-                            }
+                            SwingMode::Trailing => return failed(FailureMode::Scuffed, t, x),
                             SwingMode::Swinging => {
                                 let armed = self.setup(SwingMode::Armed, start);
                                 mode = if self.foot(&x, 1, &armed).penetration > 0.0 {
@@ -453,11 +524,7 @@ impl CompliantWalker {
                             SwingMode::Emerging | SwingMode::Armed => {}
                         },
                         EV_SCUFF if mode == SwingMode::Emerging => {
-                            return Ok(CompliantOutcome::Failed {
-                                mode: FailureMode::Scuffed,
-                                t,
-                                x,
-                            });
+                            return failed(FailureMode::Scuffed, t, x);
                         }
                         i if i == EV_Z || i == EV_Z + 1 => {
                             let foot = i - EV_Z;
@@ -479,6 +546,7 @@ impl CompliantWalker {
                             } else if active {
                                 if dir == Some(Direction::Rising) {
                                     x[I_DELTA + foot] = 0.0;
+                                    reset_delta = Some(2 * lay.nq + foot);
                                 }
                                 restart = true;
                             }
@@ -493,22 +561,72 @@ impl CompliantWalker {
                         }
                         _ => {}
                     }
+                    if let (true, Some(var)) = (rebuild || restart, var.as_mut()) {
+                        // saltation S = DR + (f⁺ − DR f⁻) ∇gᵀ / (∇g · f⁻) at the event
+                        let after = self.setup(mode, start);
+                        let mut y_after = [0.0; NY_MAX];
+                        lay.pack(&x, &mut y_after[..ny]);
+                        let (mut f_before, mut f_after) = ([0.0; NY_MAX], [0.0; NY_MAX]);
+                        self.rhs_compact(lay, &setup, s.x(), &mut f_before[..ny]);
+                        self.rhs_compact(lay, &after, &y_after[..ny], &mut f_after[..ny]);
+                        let mut grad = [0.0; NY_MAX];
+                        phase(setup).event_gradient(index, s.x(), &mut grad[..ny]);
+                        var.reset(reset_delta, &f_before[..ny], &f_after[..ny], &grad[..ny])?;
+                    }
                     if rebuild {
-                        s = make_stepper(
-                            Phase {
-                                w: self,
-                                setup: self.setup(mode, start),
-                                phi_min,
-                            },
-                            t,
-                            &x,
-                            opts,
-                        )?;
+                        s = make_stepper(phase(self.setup(mode, start)), t, &x, opts)?;
                     } else if restart {
-                        s.reset(t, &x)?;
+                        let mut y = [0.0; NY_MAX];
+                        lay.pack(&x, &mut y[..ny]);
+                        s.reset(t, &y[..ny])?;
                     }
                 }
             }
+        }
+    }
+
+    /// The completed stride at the section `(t, x)` (ledger, leg swap).
+    #[allow(clippy::too_many_arguments)]
+    fn finish_stride(
+        &self,
+        start: &StrideStart,
+        (t, x): (f64, Vec<f64>),
+        setup: &ContactSetup,
+        (h_start, contact_start): (f64, f64),
+        (max_slip, max_friction_ratio, max_normal_force): (f64, f64, f64),
+        (mut samples, record): (Vec<(f64, Vec<f64>)>, bool),
+        steps: usize,
+        liftoff: Option<(f64, Vec<f64>)>,
+    ) -> CompliantStride {
+        let ledger = StepLedger {
+            h_start,
+            h_end: self.energy(&x),
+            work_normal: x[I_WN],
+            work_tangential: x[I_WT],
+            dissipated_normal: x[I_DN],
+            dissipated_leg: x[I_DLEG],
+            work_gravity: self.gravity_work(&start.x, &x),
+            contact_start,
+            contact_end: self.contact_energy(&x, setup),
+        };
+        let f0 = self.foot(&x, 0, setup);
+        let f1 = self.foot(&x, 1, setup);
+        if record {
+            samples.push((t, x.clone()));
+        }
+        let next = self.swap(&x, start.next_ground);
+        CompliantStride {
+            duration: t,
+            x_section: x,
+            next,
+            ledger,
+            step_length: f1.centre[0] - f0.centre[0],
+            max_slip,
+            max_friction_ratio,
+            max_normal_force,
+            samples,
+            steps,
+            liftoff,
         }
     }
 
@@ -531,7 +649,7 @@ impl CompliantWalker {
 
     /// Leg swap at the section: roles exchange, the state is re-centred so that the new stance
     /// foot's arc centre is at s = 0 and its ground at n = 0, quadratures are zeroed.
-    fn swap(&self, x: &[f64], next_ground: f64) -> StrideStart {
+    pub(super) fn swap(&self, x: &[f64], next_ground: f64) -> StrideStart {
         let mut y = x.to_vec();
         for base in [2, 4, NQ + 2, NQ + 4, I_DELTA] {
             y.swap(base, base + 1);
