@@ -662,4 +662,21 @@ mod tests {
         assert!((slope(&pts).unwrap_or(f64::NAN) - 0.5).abs() < ROUND_OFF);
         assert_eq!(slope(&[(1.0, 2.0), (1.0, 3.0)]), None);
     }
+
+    #[test]
+    fn claims_are_identical_on_one_and_two_threads() {
+        let ctx = Ctx::for_tests();
+        let run = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .map(|pool| {
+                    pool.install(|| internal(&ctx).map(|p| p.claims).map_err(|e| e.to_string()))
+                })
+                .map_err(|e| e.to_string())
+        };
+        let (a, b) = (run(1), run(2));
+        assert!(matches!(a, Ok(Ok(_))), "{a:?}");
+        assert_eq!(a, b);
+    }
 }
