@@ -60,6 +60,32 @@ pub enum OscillatorModel {
     Phase,
     /// Hopf oscillators (Righetti & Ijspeert 2006).
     Hopf,
+    /// Matsuoka half-centre oscillators (Matsuoka 1985): two mutually inhibiting neurons with
+    /// adaptation per leg. Phase locking is tested for the tripod; for gaits with phase biases
+    /// other than 0 and π the pattern is not an exact solution of this network (see [`Cpg`]).
+    Matsuoka,
+}
+
+/// Matsuoka half-centre constants (dimensionless): mutual inhibition a and adaptation b (the
+/// values of Williamson 1998, satisfying Matsuoka's oscillation conditions
+/// `1 + τ/T < a < 1 + b`), adaptation-to-membrane time-constant ratio κ = T/τ.
+const MATSUOKA_INHIBITION: f64 = 2.5;
+const MATSUOKA_ADAPTATION: f64 = 2.5;
+const MATSUOKA_TIME_RATIO: f64 = 2.0;
+/// Period of the uncoupled half-centre in units of τ, and the first-harmonic amplitude of its
+/// output `y_e − y_f` per unit tonic input s, for the constants above. Measured once (RK4,
+/// Δt = 2.5·10⁻⁴ τ, 10 periods after 100 τ of transient); the network is homogeneous in
+/// (u, v, s) and time-scales with τ, so `τ = 1/(P₁ ν)` and `s = R/A₁` give frequency ν and
+/// amplitude R exactly (checked by `tests/cpg.rs`).
+const MATSUOKA_PERIOD: f64 = 8.9210;
+const MATSUOKA_AMPLITUDE: f64 = 0.47381;
+/// Coupling gain of the Matsuoka network per unit coupling weight w (k_c = 0.1 w).
+const MATSUOKA_COUPLING: f64 = 0.1;
+
+/// `k = ω T = 2π κ / P₁`: the phase lag of the adaptation (a first-order low-pass of the
+/// output) at the oscillation frequency, used to reconstruct the quadrature signal.
+fn matsuoka_k() -> f64 {
+    TAU * MATSUOKA_TIME_RATIO / MATSUOKA_PERIOD
 }
 
 /// Network parameters.
@@ -185,6 +211,23 @@ impl CpgCommand {
 /// frequency is exactly `ν_f`; in the locked state the coupling vanishes, so the network
 /// oscillates with the analytic amplitude and frequency.
 ///
+/// Matsuoka half-centres (Matsuoka 1985), state `[u_e, u_f, v_e, v_f (6 each), ν_f, β_f]`,
+/// `y = max(0, u)`, output `x_i = y_e − y_f` (rad), τ = 1/(P₁ ν_f), T = κ τ, s = R/A₁:
+///
+/// ```text
+/// τ u̇_e = −u_e − b v_e − a y_f + s + c_i,   T v̇_e = −v_e + y_e
+/// τ u̇_f = −u_f − b v_f − a y_e + s − c_i,   T v̇_f = −v_f + y_f
+/// c_i = 0.1 w Σ_j c_ij (cos φ_ij x_j − x_i)
+/// ```
+///
+/// with a = b = 2.5, κ = 2 and the measured period P₁ = 8.921 τ and first-harmonic amplitude
+/// A₁ = 0.4738 s of the uncoupled oscillator. The coupling vanishes on patterns whose biases
+/// are 0 or π (the tripod); for other gaits it does not, and their pattern is not an exact
+/// solution. Phase and amplitude come from the output and the adaptation difference
+/// `Δv = v_e − v_f`, an exact first-order low-pass of x: with `k = 2πκ/P₁`,
+/// `X = x`, `Y = (Δv (1 + k²) − x)/k`, θ = atan2(Y, X), r = |(X, Y)| (exact for the first
+/// harmonic; the rates are bounded but jump where a neuron switches on or off).
+///
 /// In both networks the locked state has `θ_j − θ_i = φ_ij = 2π(ψ_j − ψ_i)` with the gait's
 /// offsets ψ ([`Gait::phase_offsets`]); `c_ij ∈ {0, 1}` is the topology ([`Coupling`]).
 ///
@@ -288,6 +331,7 @@ impl Cpg {
         match self.model {
             OscillatorModel::Phase => 3 * LEG_COUNT,
             OscillatorModel::Hopf => 2 * LEG_COUNT,
+            OscillatorModel::Matsuoka => 4 * LEG_COUNT,
         }
     }
 
@@ -301,7 +345,8 @@ impl Cpg {
     ///
     /// # Errors
     /// [`Error::NonFinite`] for non-finite values; [`Error::OutOfRange`] for negative
-    /// amplitudes, or (Hopf) a zero amplitude, where the phase is undefined.
+    /// amplitudes, or (Hopf, Matsuoka) a zero amplitude, where the phase is undefined (the
+    /// symmetric Matsuoka state never starts oscillating).
     pub fn initial_state(
         &self,
         phases: &[f64; LEG_COUNT],
@@ -310,7 +355,7 @@ impl Cpg {
         for i in 0..LEG_COUNT {
             crate::error::finite("phase", phases[i])?;
             non_negative("amplitude", amplitudes[i])?;
-            if self.model == OscillatorModel::Hopf {
+            if self.model != OscillatorModel::Phase {
                 positive("amplitude", amplitudes[i])?;
             }
         }
@@ -328,6 +373,20 @@ impl Cpg {
                 OscillatorModel::Hopf => {
                     x[i] = amplitudes[i] * phases[i].cos();
                     x[LEG_COUNT + i] = amplitudes[i] * phases[i].sin();
+                }
+                OscillatorModel::Matsuoka => {
+                    // output X = r cos θ and quadrature Y = r sin θ: u_e = −u_f = X gives
+                    // y_e − y_f = X; Δv from the inverse of the quadrature map
+                    let k = matsuoka_k();
+                    let (xo, yo) = (
+                        amplitudes[i] * phases[i].cos(),
+                        amplitudes[i] * phases[i].sin(),
+                    );
+                    let dv = (xo + k * yo) / (1.0 + k * k);
+                    x[i] = xo;
+                    x[LEG_COUNT + i] = -xo;
+                    x[2 * LEG_COUNT + i] = dv.max(0.0);
+                    x[3 * LEG_COUNT + i] = (-dv).max(0.0);
                 }
             }
         }
@@ -378,9 +437,8 @@ impl Cpg {
                     amplitude: x[LEG_COUNT + i],
                     amplitude_rate: x[2 * LEG_COUNT + i],
                 },
-                OscillatorModel::Hopf => {
-                    let (a, b) = (x[i], x[LEG_COUNT + i]);
-                    let (da, db) = (dx[i], dx[LEG_COUNT + i]);
+                OscillatorModel::Hopf | OscillatorModel::Matsuoka => {
+                    let ((a, b), (da, db)) = self.planar(i, x, Some(dx));
                     let r2 = a * a + b * b;
                     let r = r2.sqrt();
                     if r2 > 0.0 {
@@ -397,6 +455,32 @@ impl Cpg {
             };
         }
         out
+    }
+
+    /// The planar coordinates `(X, Y)` of oscillator i (θ = atan2(Y, X)) and, given `dx`, their
+    /// rates: `(x_i, y_i)` of a Hopf oscillator; the output and its quadrature for Matsuoka.
+    fn planar(&self, i: usize, x: &[f64], dx: Option<&[f64]>) -> ((f64, f64), (f64, f64)) {
+        let n = LEG_COUNT;
+        match self.model {
+            OscillatorModel::Matsuoka => {
+                let k = matsuoka_k();
+                let (ue, uf) = (x[i], x[n + i]);
+                let xo = ue.max(0.0) - uf.max(0.0);
+                let dv = x[2 * n + i] - x[3 * n + i];
+                let yo = (dv * (1.0 + k * k) - xo) / k;
+                let rates = dx.map_or((0.0, 0.0), |d| {
+                    let on = |u: f64, du: f64| if u > 0.0 { du } else { 0.0 };
+                    let dxo = on(ue, d[i]) - on(uf, d[n + i]);
+                    let ddv = d[2 * n + i] - d[3 * n + i];
+                    (dxo, (ddv * (1.0 + k * k) - dxo) / k)
+                });
+                ((xo, yo), rates)
+            }
+            _ => (
+                (x[i], x[n + i]),
+                dx.map_or((0.0, 0.0), |d| (d[i], d[n + i])),
+            ),
+        }
     }
 
     /// Filtered frequency ν_f (Hz) and duty factor β_f at state `x`.
@@ -436,7 +520,10 @@ impl Cpg {
         for i in 0..LEG_COUNT {
             th[i] = match self.model {
                 OscillatorModel::Phase => x[i],
-                OscillatorModel::Hopf => x[LEG_COUNT + i].atan2(x[i]),
+                OscillatorModel::Hopf | OscillatorModel::Matsuoka => {
+                    let ((a, b), _) = self.planar(i, x, None);
+                    b.atan2(a)
+                }
             };
         }
         th
@@ -595,6 +682,31 @@ impl OdeSystem for Cpg {
                     }
                     dx[i] = radial * a - omega * b + w * ca;
                     dx[n + i] = radial * b + omega * a + w * cb;
+                }
+            }
+            OscillatorModel::Matsuoka => {
+                // 1/τ = P₁ ν_f, 1/T = P₁ ν_f / κ (multiplications: no division by ν_f)
+                let inv_tau = MATSUOKA_PERIOD * nu;
+                let inv_t = inv_tau / MATSUOKA_TIME_RATIO;
+                let tonic = big_r / MATSUOKA_AMPLITUDE;
+                let (a, b) = (MATSUOKA_INHIBITION, MATSUOKA_ADAPTATION);
+                let kc = MATSUOKA_COUPLING * w;
+                let out = |j: usize| x[j].max(0.0) - x[n + j].max(0.0);
+                for i in 0..n {
+                    let mut c = 0.0;
+                    for j in 0..n {
+                        if self.c[i][j] != 0.0 {
+                            c += self.c[i][j] * (self.phi[i][j].cos() * out(j) - out(i));
+                        }
+                    }
+                    let c = kc * c;
+                    let (ue, uf) = (x[i], x[n + i]);
+                    let (ve, vf) = (x[2 * n + i], x[3 * n + i]);
+                    let (ye, yf) = (ue.max(0.0), uf.max(0.0));
+                    dx[i] = inv_tau * (-ue - b * ve - a * yf + tonic + c);
+                    dx[n + i] = inv_tau * (-uf - b * vf - a * ye + tonic - c);
+                    dx[2 * n + i] = inv_t * (-ve + ye);
+                    dx[3 * n + i] = inv_t * (-vf + yf);
                 }
             }
         }

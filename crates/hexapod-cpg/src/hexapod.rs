@@ -614,7 +614,9 @@ impl Hexapod {
         let phases: [f64; LEG_COUNT] = std::array::from_fn(|i| TAU * psi[i]);
         let amp0 = match self.cpg.model() {
             OscillatorModel::Phase => 0.0,
-            OscillatorModel::Hopf => 0.05 * self.cpg.command().amplitude_rad,
+            OscillatorModel::Hopf | OscillatorModel::Matsuoka => {
+                0.05 * self.cpg.command().amplitude_rad
+            }
         };
         let cpg0 = self.cpg.initial_state(&phases, &[amp0; LEG_COUNT])?;
         let mut x = pos;

@@ -58,7 +58,11 @@ fn hot_loop_does_not_allocate() {
     // build every model and buffer before counting
     let mut systems: Vec<(Hexapod, Vec<f64>, Vec<f64>)> = Vec::new();
     for concept in LegConcept::ALL {
-        for model in [OscillatorModel::Phase, OscillatorModel::Hopf] {
+        for model in [
+            OscillatorModel::Phase,
+            OscillatorModel::Hopf,
+            OscillatorModel::Matsuoka,
+        ] {
             let hex = Hexapod::new(
                 HexapodParams::new(concept),
                 model,

@@ -333,3 +333,90 @@ fn gait_offsets_and_duty_factors_are_consistent() {
         assert!((mean - beta).abs() < 1e-9, "{gait:?}: {mean} vs {beta}");
     }
 }
+
+/// Matsuoka period against the command: the half-centre constants were measured once (period
+/// P₁ = 8.9210 τ to ~1e-5); 1e-4 relative covers that and the event location.
+const MATSUOKA_PERIOD_RTOL: f64 = 1e-4;
+/// First-harmonic amplitude A₁ measured to ~1e-5; the quadrature radius r(t) varies over a
+/// cycle with the higher harmonics of the clipped output (measured: 0.87 R to 1.34 R, mean
+/// 1.012 R at ν = 2 Hz, R = 0.3 rad), so its mean is compared with R to 5 %.
+const MATSUOKA_AMPLITUDE_RTOL: f64 = 0.05;
+
+#[test]
+fn matsuoka_tripod_oscillates_at_the_commanded_frequency_and_amplitude() {
+    let (nu, big_r) = (2.0, 0.3);
+    let cpg = Cpg::new(
+        OscillatorModel::Matsuoka,
+        CpgParams::default(),
+        cmd(nu, big_r, Gait::Tripod),
+    )
+    .unwrap();
+    let psi = Gait::Tripod.phase_offsets();
+    let phases: [f64; LEG_COUNT] = std::array::from_fn(|i| TAU * psi[i]);
+    let x0 = cpg.initial_state(&phases, &[big_r; LEG_COUNT]).unwrap();
+    // settle onto the limit cycle, then time the rising zero crossings of leg 0's output
+    let settled = solve(
+        Method::Dopri5,
+        &cpg,
+        0.0,
+        &x0,
+        5.0,
+        &phs_core::ode::NoEvents,
+        &opts().with_record(Record::Nothing),
+    )
+    .unwrap();
+    let out0 = |x: &[f64]| x[0].max(0.0) - x[LEG_COUNT].max(0.0);
+    let ev = EventFn::new(Direction::Rising, |_t: f64, x: &[f64]| out0(x)).non_terminal();
+    let times: Vec<f64> = (1..=400).map(|k| 5.0 + 0.005 * f64::from(k)).collect();
+    let sol = solve(
+        Method::Dopri5,
+        &cpg,
+        5.0,
+        settled.last_state(),
+        7.0,
+        &ev,
+        &opts().with_record(Record::Times(times.clone())),
+    )
+    .unwrap();
+    let crossings: Vec<f64> = sol.events.iter().map(|e| e.t).collect();
+    assert!(crossings.len() >= 3, "{crossings:?}");
+    for w in crossings.windows(2) {
+        let period = w[1] - w[0];
+        assert!(
+            (period * nu - 1.0).abs() < MATSUOKA_PERIOD_RTOL,
+            "period {period} s for ν = {nu} Hz"
+        );
+    }
+    let mean_r = (0..times.len())
+        .map(|k| cpg.oscillators(times[k], sol.state(k))[0].amplitude)
+        .sum::<f64>()
+        / times.len() as f64;
+    assert!(
+        (mean_r / big_r - 1.0).abs() < MATSUOKA_AMPLITUDE_RTOL,
+        "mean amplitude {mean_r} rad for R = {big_r}"
+    );
+    // the tripod pattern is an exact solution: still locked
+    assert!(cpg.locking_error(sol.last_state()) < FINAL_LOCK_TOL);
+}
+
+#[test]
+fn matsuoka_tripod_locks_from_random_states() {
+    let cpg = Cpg::new(
+        OscillatorModel::Matsuoka,
+        CpgParams::default(),
+        cmd(3.0, 0.3, Gait::Tripod),
+    )
+    .unwrap();
+    for seed in 0..5u64 {
+        let x0 = cpg.random_initial_state(seed);
+        assert!(
+            cpg.locking_error(&x0) > 0.1,
+            "seed {seed} starts off the pattern"
+        );
+        let t_lock = cpg
+            .convergence_time(&x0, 20.0, LOCK_THRESHOLD, &opts())
+            .unwrap()
+            .unwrap_or_else(|| panic!("Matsuoka tripod seed {seed} did not lock"));
+        assert!(t_lock < 10.0, "seed {seed}: t_lock = {t_lock}");
+    }
+}

@@ -68,7 +68,11 @@ fn v3() -> impl Strategy<Value = Vector3<f64>> {
 }
 
 fn model() -> impl Strategy<Value = OscillatorModel> {
-    prop_oneof![Just(OscillatorModel::Phase), Just(OscillatorModel::Hopf)]
+    prop_oneof![
+        Just(OscillatorModel::Phase),
+        Just(OscillatorModel::Hopf),
+        Just(OscillatorModel::Matsuoka)
+    ]
 }
 
 fn gait() -> impl Strategy<Value = Gait> {

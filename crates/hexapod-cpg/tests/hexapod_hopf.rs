@@ -1,6 +1,7 @@
 //! The hexapod driven by a Hopf oscillator network: the tripod pattern locks inside the
 //! hexapod from random oscillator states, the robot walks forward, and the hip targets the
-//! servos follow are continuous with the analytic rate bound.
+//! servos follow are continuous with the analytic rate bound. The Matsuoka network drives it
+//! too.
 
 use std::f64::consts::TAU;
 
@@ -30,9 +31,13 @@ const RATE_BOUND_SLACK: f64 = 1e-3;
 const HALVING_TOL: f64 = 0.05;
 
 fn hopf_hexapod(concept: LegConcept) -> Hexapod {
+    hexapod_with(concept, OscillatorModel::Hopf)
+}
+
+fn hexapod_with(concept: LegConcept, model: OscillatorModel) -> Hexapod {
     Hexapod::new(
         HexapodParams::new(concept),
-        OscillatorModel::Hopf,
+        model,
         CpgParams::default(),
         CpgCommand::new(FREQ, AMPLITUDE, Gait::Tripod).unwrap(),
         HipMap::hexapod_default(),
@@ -69,9 +74,13 @@ fn hopf_tripod_locks_inside_the_hexapod_from_random_states() {
 }
 
 #[test]
-fn hopf_driven_tripod_walks_forward() {
-    for concept in [LegConcept::Slip, LegConcept::Insect] {
-        let hex = hopf_hexapod(concept);
+fn hopf_and_matsuoka_driven_tripods_walk_forward() {
+    for (concept, model) in [
+        (LegConcept::Slip, OscillatorModel::Hopf),
+        (LegConcept::Insect, OscillatorModel::Hopf),
+        (LegConcept::Slip, OscillatorModel::Matsuoka),
+    ] {
+        let hex = hexapod_with(concept, model);
         let r = hex
             .run(&RunOptions {
                 duration: 1.0,
@@ -79,11 +88,11 @@ fn hopf_driven_tripod_walks_forward() {
                 ..RunOptions::default()
             })
             .unwrap();
-        assert_eq!(r.outcome, RunOutcome::Completed, "{concept:?}");
+        assert_eq!(r.outcome, RunOutcome::Completed, "{concept:?} {model:?}");
         let m = r.metrics.unwrap();
         assert!(
             m.forward_velocity > MIN_WALKING_SPEED,
-            "{concept:?}: v = {} m/s",
+            "{concept:?} {model:?}: v = {} m/s",
             m.forward_velocity
         );
         // the feet alternate between stance and swing (the running gait has flight phases)
