@@ -152,6 +152,21 @@ pub(super) fn par_runs<T: Sync, R: Send>(
     out
 }
 
+/// The claims of experiment `run` in quick mode on a rayon pool of `threads` threads (for the
+/// determinism tests of the hexapod experiments).
+#[cfg(test)]
+pub(super) fn quick_claims_on(
+    run: fn(&Ctx) -> Result<ChapterPart>,
+    threads: usize,
+) -> std::result::Result<Vec<Claim>, String> {
+    let ctx = Ctx::for_tests();
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| e.to_string())?
+        .install(|| run(&ctx).map(|p| p.claims).map_err(|e| e.to_string()))
+}
+
 fn cpg_locking(ctx: &Ctx) -> Result<ChapterPart> {
     let id = "ch2.hexapod_cpg_locking";
     let err = |e: hexapod_cpg::Error| HarnessError::experiment(id, e);

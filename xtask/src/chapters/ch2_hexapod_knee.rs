@@ -665,18 +665,8 @@ mod tests {
 
     #[test]
     fn claims_are_identical_on_one_and_two_threads() {
-        let ctx = Ctx::for_tests();
-        let run = |threads: usize| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .map(|pool| {
-                    pool.install(|| internal(&ctx).map(|p| p.claims).map_err(|e| e.to_string()))
-                })
-                .map_err(|e| e.to_string())
-        };
-        let (a, b) = (run(1), run(2));
-        assert!(matches!(a, Ok(Ok(_))), "{a:?}");
-        assert_eq!(a, b);
+        let one = super::super::ch2_hexapod::quick_claims_on(internal, 1);
+        assert!(one.is_ok(), "{one:?}");
+        assert_eq!(one, super::super::ch2_hexapod::quick_claims_on(internal, 2));
     }
 }
