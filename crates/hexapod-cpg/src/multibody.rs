@@ -280,6 +280,11 @@ pub enum Base {
 /// `D_i = S_iᵀ Iᴬ_i S_i ≥ S_iᵀ I_i S_i > 0`: the algorithm cannot meet a singular joint.
 ///
 /// As an [`OdeSystem`] the model is passive: joint springs and dampers, gravity, no contact.
+///
+/// Allocation: [`Multibody::forward_dynamics_with`] and the [`OdeSystem`] right-hand side run
+/// on per-thread scratch buffers (grown on first use, reused after) and allocate nothing per
+/// call; [`Multibody::kinematics`] and [`Multibody::forward_dynamics`] return a new
+/// [`Kinematics`] (use [`Multibody::kinematics_into`] with a kept one in a hot loop).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Multibody {
     base: Base,
