@@ -133,7 +133,12 @@ fn check_ports(ports: &[Port]) -> Result<usize> {
 const SVD_MAX_ITERATIONS: usize = 10_000;
 
 /// Relative magnitude below which an entry is flushed to zero before an SVD.
-const FLUSH_TO_ZERO: f64 = 1e-150;
+///
+/// 1e-80, not smaller: an entry of relative size 1e-145 survived a threshold of 1e-150, its
+/// products inside the Golub–Kahan sweeps fell to subnormals and nalgebra's SVD panicked
+/// ("Singular value was NaN"; `vsa_hybrid([1 0 0], −9.07e144)`, regression test in
+/// `tests/fuzz.rs`). Squares of entries ≥ 1e-80 stay normal (≥ 1e-160).
+const FLUSH_TO_ZERO: f64 = 1e-80;
 
 /// Singular values and `Vᵀ` of `m` padded with zero rows to at least square, after scaling
 /// by `1/max(1, max|m_ij|)`. The scaling keeps every intermediate of the SVD finite for
@@ -151,7 +156,7 @@ fn scaled_svd(m: &DMatrix<f64>) -> Result<(DVector<f64>, DMatrix<f64>, usize)> {
     let mut padded = DMatrix::zeros(rows, cols);
     // Entries below FLUSH_TO_ZERO (relative to the largest, 1 after scaling) are set to 0:
     // subnormal numbers make the Givens rotations of the SVD produce NaN, and such entries
-    // are 140 orders of magnitude below the rank tolerance and far below round-off.
+    // are 70 orders of magnitude below the rank tolerance and far below round-off.
     let scaled = m.map(|v| {
         let v = v / scale;
         if v.abs() < FLUSH_TO_ZERO { 0.0 } else { v }

@@ -17,8 +17,9 @@ const EIGEN_MAX_ITERATIONS: usize = 10_000;
 
 /// Relative magnitude (after scaling the largest entry to 1) below which an entry is flushed
 /// to zero before the eigenvalue iteration: subnormals can turn its rotations into NaN, and
-/// such entries are far below `STRUCTURE_RTOL`.
-const FLUSH_TO_ZERO: f64 = 1e-150;
+/// such entries are far below `STRUCTURE_RTOL`. 1e-80 so that squares stay normal numbers
+/// (the SVD of `dirac.rs` panicked with a threshold of 1e-150; see its `FLUSH_TO_ZERO`).
+const FLUSH_TO_ZERO: f64 = 1e-80;
 
 /// `(A − Aᵀ)/2`, halving first so that no intermediate overflows.
 fn skew_half(a: &DMatrix<f64>) -> DMatrix<f64> {

@@ -513,3 +513,23 @@ fn jacobian_of_a_trait_object() {
     const FD_TOL: f64 = 1e-6;
     assert!((jac[(0, 0)] - 3.0).abs() < FD_TOL);
 }
+
+/// Regression (found by the vsa-designs fuzz suite with 30 000 cases): entries 145 orders of
+/// magnitude apart in one hybrid matrix made nalgebra's SVD panic ("Singular value was NaN")
+/// because the flush threshold 1e-150 left an entry whose square products underflow to
+/// subnormals. The structure must be a typed error or a finite structure, never a panic.
+#[test]
+fn widely_scaled_vsa_hybrid_does_not_panic() {
+    let a = DMatrix::from_row_slice(1, 3, &[1.0, 0.0, 0.0]);
+    let b = DMatrix::from_element(1, 1, -9.073_314_915_846_835e144);
+    match vsa_hybrid(&a, &b) {
+        Ok(d) => assert!(finite_d(&d)),
+        Err(e) => assert!(
+            matches!(
+                e,
+                phs_core::Error::RankDeficient { .. } | phs_core::Error::NoConvergence { .. }
+            ),
+            "unexpected error {e:?}"
+        ),
+    }
+}
