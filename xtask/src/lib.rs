@@ -11,6 +11,8 @@ pub mod chapters;
 pub mod harness;
 pub mod tidy;
 
-/// The examples of the repository README, compiled and run as doctests.
+/// The examples of the repository README, compiled and run as doctests (only under
+/// `cfg(doctest)`, so that a packaged xtask, which has no repository README, still builds).
+#[cfg(doctest)]
 #[doc = include_str!("../../README.md")]
 mod readme_examples {}
