@@ -52,9 +52,10 @@ impl Coupling {
     }
 }
 
-/// The oscillator model of a [`Cpg`].
+/// The oscillator model of a [`Cpg`] (`#[non_exhaustive]`: further models may be added).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum OscillatorModel {
     /// Phase oscillators with critically damped amplitude dynamics (Ijspeert 2008).
     Phase,

@@ -52,14 +52,6 @@ pub enum Error {
         /// What is wrong.
         problem: &'static str,
     },
-    /// The articulated inertia seen by a joint is singular (no mass downstream along its axis).
-    #[error("singular articulated inertia at joint {joint}: D = {d:e}")]
-    SingularInertia {
-        /// Joint (body) index.
-        joint: usize,
-        /// The scalar articulated inertia `D = Sᵀ Iᴬ S`.
-        d: f64,
-    },
     /// An iterative computation did not converge within its bound.
     #[error("{what} did not converge in {iterations} iterations")]
     NoConvergence {
