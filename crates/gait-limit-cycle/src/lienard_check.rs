@@ -19,13 +19,41 @@ use crate::error::{Error, Result, ensure_finite, ensure_positive};
 use crate::oscillators::Lienard;
 
 /// Sampling domain and tolerances of the Liénard checker.
+///
+/// With the `serde` feature, deserialisation goes through [`LienardDomain::new`],
+/// [`LienardDomain::with_symmetry_tol`] and [`LienardDomain::with_f_growth`]: invalid JSON
+/// gives this crate's [`Error`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "LienardDomainRepr")
+)]
 pub struct LienardDomain {
     x_max: f64,
     intervals: usize,
     symmetry_tol: f64,
     f_growth: f64,
+}
+
+/// Serialised fields of a [`LienardDomain`], validated by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct LienardDomainRepr {
+    x_max: f64,
+    intervals: usize,
+    symmetry_tol: f64,
+    f_growth: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<LienardDomainRepr> for LienardDomain {
+    type Error = Error;
+    fn try_from(r: LienardDomainRepr) -> Result<Self> {
+        LienardDomain::new(r.x_max, r.intervals)?
+            .with_symmetry_tol(r.symmetry_tol)?
+            .with_f_growth(r.f_growth)
+    }
 }
 
 /// Largest `x_max` of a [`LienardDomain`]: 1e150 (the fine grid spans `2 x_max`, and

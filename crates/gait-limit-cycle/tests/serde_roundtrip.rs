@@ -71,3 +71,39 @@ fn fixed_point_of_the_simplest_walker_round_trips() {
     let text = serde_json::to_string(&StrideOptions::default()).unwrap();
     assert!(serde_json::from_str::<StrideOptions>(&text).is_err());
 }
+
+/// A `LienardDomain` is read back through `new` + `with_symmetry_tol` + `with_f_growth`:
+/// invalid JSON is rejected with the crate's error, whose message names the field.
+#[test]
+fn lienard_domain_deserialises_through_its_constructor() {
+    let domain = LienardDomain::new(3.0, 101)
+        .unwrap()
+        .with_symmetry_tol(1e-9)
+        .unwrap()
+        .with_f_growth(2.5)
+        .unwrap();
+    assert_eq!(json_round_trip(&domain), domain);
+
+    let bad = [
+        (
+            r#"{"x_max":-1.0,"intervals":400,"symmetry_tol":1e-12,"f_growth":1.0}"#,
+            "x_max",
+        ),
+        (
+            r#"{"x_max":4.0,"intervals":3,"symmetry_tol":1e-12,"f_growth":1.0}"#,
+            "intervals",
+        ),
+        (
+            r#"{"x_max":-1.0,"intervals":3,"symmetry_tol":1e-12,"f_growth":1.0}"#,
+            "x_max",
+        ),
+        (
+            r#"{"x_max":4.0,"intervals":400,"symmetry_tol":-1.0,"f_growth":1.0}"#,
+            "symmetry_tol",
+        ),
+    ];
+    for (json, field) in bad {
+        let err = serde_json::from_str::<LienardDomain>(json).unwrap_err();
+        assert!(err.to_string().contains(field), "{json}: {err}");
+    }
+}
