@@ -156,3 +156,77 @@ proptest! {
         }
     }
 }
+
+/// Map noise of a stride at rtol = atol = 1e-12 (measured ≈ 1e-9 on the section coordinates).
+const MAP_NOISE: f64 = 1e-9;
+/// Central-difference error of an entry: round-off `MAP_NOISE/h_j` (×10 for margin) plus
+/// truncation `O(h²)`, bounded by 1e-3 of the column's largest entry at the documented steps
+/// (`SectionCoords::fd_steps`).
+const FD_TRUNCATION_REL: f64 = 1e-3;
+
+fn compare_with_fd(js: &DMatrix<f64>, jf: &DMatrix<f64>, steps: &[f64]) {
+    for j in 0..js.ncols() {
+        let scale = jf.column(j).amax();
+        let tol = 10.0 * MAP_NOISE / steps[j] + FD_TRUNCATION_REL * scale;
+        for i in 0..js.nrows() {
+            assert!(
+                (js[(i, j)] - jf[(i, j)]).abs() <= tol,
+                "entry ({i}, {j}): sensitivities {} vs central differences {} (tol {tol})",
+                js[(i, j)],
+                jf[(i, j)]
+            );
+        }
+    }
+}
+
+/// The stride-map Jacobian by sensitivities (variational equations, saltation at the contact
+/// events, section-time correction) against central finite differences, on the full section
+/// map (8 × 8) and the report's reduced map on [θ, θ̇] (2 × 2), at the γ = 0.009 fixed point.
+#[test]
+fn stride_map_jacobian_by_sensitivities_matches_finite_differences() {
+    use gait_limit_cycle::compliant::{
+        CompliantMap, CompliantOptions, Integrator, SectionCoords, find_cycle, seed_from_rigid,
+    };
+    use gait_limit_cycle::{
+        CompassWalker, FixedPointOptions, MapOutcome, PoincareMap, StrideMap, StrideOptions,
+        find_fixed_point,
+    };
+    let gamma = 0.009;
+    let rw = CompassWalker::report_d5_1(gamma).unwrap();
+    let rmap = StrideMap::new(&rw, StrideOptions::default());
+    let rigid = find_fixed_point(&rmap, &rw.seed(), &FixedPointOptions::default())
+        .unwrap()
+        .z;
+    let w = CompliantWalker::new(CompliantParams::report_d5_1(gamma).unwrap());
+    let o = CompliantOptions::new(1e-12, 1e-12, Integrator::Radau5).unwrap();
+    let c = find_cycle(&w, &seed_from_rigid(&w, &rigid), 10, 1e-9, &o).unwrap();
+    let z = c.fixed_point.z.clone();
+    let steps = SectionCoords { walker: &w }.fd_steps();
+    let full = CompliantMap::full(&w, o.clone());
+    let MapOutcome::Step {
+        jacobian: Some(js), ..
+    } = full.apply(&z, true).unwrap()
+    else {
+        panic!("stride failed")
+    };
+    let jf = full.jacobian_fd(&z, 1.0).unwrap();
+    compare_with_fd(&js, &jf, &steps);
+    let reduced = CompliantMap::reduced(&w, o, z.clone());
+    let MapOutcome::Step {
+        jacobian: Some(jr), ..
+    } = reduced.apply(&z[..2], true).unwrap()
+    else {
+        panic!("stride failed")
+    };
+    // the reduced Jacobian is the [θ, θ̇] block of the full one (same strides, same charts)
+    for i in 0..2 {
+        for j in 0..2 {
+            assert!((jr[(i, j)] - js[(i, j)]).abs() <= 1e-9 * js[(i, j)].abs().max(1.0));
+        }
+    }
+    compare_with_fd(
+        &jr,
+        &reduced.jacobian_fd(&z[..2], 1.0).unwrap(),
+        &steps[..2],
+    );
+}

@@ -251,21 +251,18 @@ impl PoincareMap for CompliantMap<'_> {
         }
     }
 
-    /// The image; with `jacobian` the central finite-difference Jacobian
-    /// ([`PoincareMap::jacobian_fd`]; the Jacobian by sensitivities is
-    /// [`CompliantMap::apply_with_sensitivity`], not yet converged in the impact, see
-    /// `docs/models/compliant-walker-numerics.md`).
+    /// The image; with `jacobian` the Jacobian by sensitivities
+    /// ([`CompliantMap::apply_with_sensitivity`]).
     fn apply(&self, z: &[f64], jacobian: bool) -> Result<MapOutcome> {
+        if jacobian {
+            return self.apply_with_sensitivity(z);
+        }
         match self.image(z)? {
             Err(mode) => Ok(MapOutcome::Failed { mode }),
             Ok((zn, duration)) => Ok(MapOutcome::Step {
                 z: zn,
                 duration,
-                jacobian: if jacobian {
-                    Some(self.jacobian_fd(z, 1.0)?)
-                } else {
-                    None
-                },
+                jacobian: None,
             }),
         }
     }
@@ -380,8 +377,8 @@ pub fn seed_from_rigid(walker: &CompliantWalker, rigid: &[f64]) -> Vec<f64> {
 }
 
 /// Period-one gait: `transient` plain map iterations from `seed` (section coordinates), then
-/// safeguarded Newton ([`crate::find_fixed_point`]) with the finite-difference Jacobian of
-/// [`CompliantMap::jacobian_fd`] to the residual `tol`.
+/// safeguarded Newton ([`crate::find_fixed_point`]) with the Jacobian by sensitivities of
+/// [`CompliantMap::apply_with_sensitivity`] to the residual `tol`.
 ///
 /// # Errors
 /// [`crate::Error::TrajectoryFailed`] if the walker falls during the transient or Newton;
@@ -408,7 +405,7 @@ pub fn find_cycle(
         max_newton: 12,
         max_halvings: 6,
         fallback_iterations: 20,
-        jacobian: crate::poincare::JacobianMethod::FiniteDifference,
+        jacobian: crate::poincare::JacobianMethod::Sensitivity,
         ..Default::default()
     };
     let fixed_point = crate::poincare::find_fixed_point(&map, &z, &fpo)?;

@@ -51,12 +51,38 @@ const A: [[f64; 3]; 3] = [
     [(16.0 - SQ6) / 36.0, (16.0 + SQ6) / 36.0, 1.0 / 9.0],
 ];
 
-/// The forward solution at the three nodes of the last accepted step.
+const SQ15: f64 = 3.872_983_346_207_417;
+/// Gauss–Legendre nodes (3 stages, order 6): all inside the step.
+const C_GAUSS: [f64; 3] = [0.5 - SQ15 / 10.0, 0.5, 0.5 + SQ15 / 10.0];
+/// Gauss–Legendre Butcher matrix.
+const A_GAUSS: [[f64; 3]; 3] = [
+    [
+        5.0 / 36.0,
+        2.0 / 9.0 - SQ15 / 15.0,
+        5.0 / 36.0 - SQ15 / 30.0,
+    ],
+    [
+        5.0 / 36.0 + SQ15 / 24.0,
+        2.0 / 9.0,
+        5.0 / 36.0 - SQ15 / 24.0,
+    ],
+    [
+        5.0 / 36.0 + SQ15 / 30.0,
+        2.0 / 9.0 + SQ15 / 15.0,
+        5.0 / 36.0,
+    ],
+];
+/// Gauss–Legendre weights.
+const B_GAUSS: [f64; 3] = [5.0 / 18.0, 4.0 / 9.0, 5.0 / 18.0];
+
+/// The forward solution at the three nodes of the last accepted step (or of a part of it).
 pub(crate) struct SegmentNodes {
     /// Step length (s); 0 for an empty step.
     pub h: f64,
     y: [[f64; NY_MAX]; 3],
     ny: usize,
+    /// Gauss–Legendre nodes (interior) instead of Radau IIA (right end included).
+    gauss: bool,
 }
 
 impl SegmentNodes {
@@ -65,6 +91,7 @@ impl SegmentNodes {
             h: 0.0,
             y: [[0.0; NY_MAX]; 3],
             ny,
+            gauss: false,
         }
     }
 
@@ -72,6 +99,7 @@ impl SegmentNodes {
     pub fn fill(&mut self, s: &dyn Stepper) {
         let (t0, t1) = (s.last_step_start(), s.t());
         self.h = t1 - t0;
+        self.gauss = false;
         if self.h <= 0.0 {
             return;
         }
@@ -83,17 +111,23 @@ impl SegmentNodes {
     }
 
     /// Nodes of the `k`-th of `m` equal parts of the step just taken by `s` (dense output).
-    pub fn fill_part(&mut self, s: &dyn Stepper, k: usize, m: usize) {
+    /// With `gauss` (a step that ended on an event, a switching surface of the vector field)
+    /// the Gauss–Legendre nodes, all inside the part: the Jacobian at the step's end point
+    /// would be taken on the wrong side of the switch (e.g. at a touchdown with the contact
+    /// already active and the old tangential anchor, `∂F_t/∂z = −K δ/z_ref ≈ 1e11`).
+    pub fn fill_part(&mut self, s: &dyn Stepper, k: usize, m: usize, gauss: bool) {
         let (t0, t1) = (s.last_step_start(), s.t());
         let h = (t1 - t0) / m as f64;
         self.h = h;
+        self.gauss = gauss;
         let ny = self.ny;
         let a = t0 + k as f64 * h;
+        let nodes = if gauss { C_GAUSS } else { C };
         for j in 0..3 {
-            let tj = if k + 1 == m && j == 2 {
+            let tj = if !gauss && k + 1 == m && j == 2 {
                 t1
             } else {
-                a + C[j] * h
+                a + nodes[j] * h
             };
             s.interpolate(tj.min(t1), &mut self.y[j][..ny]);
         }
@@ -163,11 +197,12 @@ impl Variational {
             jacobian(&nodes.y[k][..n], &mut self.jac[k]);
         }
         // (I − h (a ⊗ A_j)) Z = h (a ⊗ A_j) (1 ⊗ Φ₀)
+        let a = if nodes.gauss { &A_GAUSS } else { &A };
         self.big.fill(0.0);
         self.rhs.fill(0.0);
         for i in 0..3 {
             for j in 0..3 {
-                let c = h * A[i][j];
+                let c = h * a[i][j];
                 let aj = &self.jac[j];
                 for r in 0..n {
                     for col in 0..n {
@@ -186,7 +221,18 @@ impl Variational {
                 context: "variational collocation matrix",
             });
         }
-        self.phi += self.rhs.view((2 * n, 0), (n, n));
+        if nodes.gauss {
+            // Φ₁ = Φ₀ + h Σ b_j A_j (Φ₀ + Z_j)
+            let mut inc = DMatrix::zeros(n, n);
+            for j in 0..3 {
+                let stage = &self.phi + self.rhs.view((j * n, 0), (n, n));
+                inc.gemm(h * B_GAUSS[j], &self.jac[j], &stage, 1.0);
+            }
+            self.phi += inc;
+        } else {
+            // stiffly accurate: Φ₁ = Φ₀ + Z₃
+            self.phi += self.rhs.view((2 * n, 0), (n, n));
+        }
         Ok(())
     }
 

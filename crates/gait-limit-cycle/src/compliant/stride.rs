@@ -204,10 +204,10 @@ pub enum CompliantOutcome {
 pub const RATIO_MIN_LOAD: f64 = 1.0;
 
 /// Parts into which each accepted forward step is split for the variational collocation
-/// ([`CompliantWalker::stride_with_sensitivity`]): the forward mesh is chosen for the forward
-/// solution, the variations need a finer one in the impacts (measured convergence in
+/// ([`CompliantWalker::stride_with_sensitivity`]): 1, the forward mesh resolves the variations
+/// too (measured: 4 parts change the monodromy by 1e-9 relative,
 /// `docs/models/compliant-walker-numerics.md`).
-pub const SENSITIVITY_SUBSTEPS: usize = 8;
+pub const SENSITIVITY_SUBSTEPS: usize = 1;
 
 /// Event indices.
 const EV_Z: usize = 0; // 0, 1: penetration of stance/swing foot (either direction)
@@ -452,7 +452,12 @@ impl CompliantWalker {
                 }
                 if let Some(var) = var.as_mut() {
                     for k in 0..SENSITIVITY_SUBSTEPS {
-                        nodes.fill_part(s.as_ref(), k, SENSITIVITY_SUBSTEPS);
+                        nodes.fill_part(
+                            s.as_ref(),
+                            k,
+                            SENSITIVITY_SUBSTEPS,
+                            matches!(o, StepOutcome::Event { .. }),
+                        );
                         var.step(&nodes, |y, jac| {
                             self.jacobian_compact(lay, &setup, y, |i, j, v| jac[(i, j)] = v)
                         })?;
