@@ -84,13 +84,36 @@ pub enum Causality {
 /// assert!(dirac.max_power_residual(100, 7) < 1e-14);
 /// ```
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "DiracStructureRepr")
+)]
 pub struct DiracStructure {
     ports: Vec<Port>,
     /// `n × n` flow coefficients.
     f: DMatrix<f64>,
     /// `n × n` effort coefficients.
     e: DMatrix<f64>,
+}
+
+/// The serialised fields of a [`DiracStructure`], checked (and re-orthonormalised) by
+/// [`DiracStructure::from_kernel`] on deserialisation: the result spans the same subspace
+/// ([`DiracStructure::same_subspace`]), its matrices may differ by round-off.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct DiracStructureRepr {
+    ports: Vec<Port>,
+    f: DMatrix<f64>,
+    e: DMatrix<f64>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<DiracStructureRepr> for DiracStructure {
+    type Error = Error;
+    fn try_from(r: DiracStructureRepr) -> Result<Self> {
+        Self::from_kernel(r.ports, r.f, r.e)
+    }
 }
 
 fn check_finite_matrix(name: &'static str, m: &DMatrix<f64>) -> Result<()> {

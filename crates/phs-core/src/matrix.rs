@@ -62,8 +62,25 @@ fn check_square(name: &'static str, m: &DMatrix<f64>) -> Result<()> {
 /// assert!(SkewSymmetric::new(DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 1.0, 0.0])).is_err());
 /// ```
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "SkewSymmetricRepr")
+)]
 pub struct SkewSymmetric(DMatrix<f64>);
+
+/// The serialised matrix of a [`SkewSymmetric`], checked by [`SkewSymmetric::new`] on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct SkewSymmetricRepr(DMatrix<f64>);
+
+#[cfg(feature = "serde")]
+impl TryFrom<SkewSymmetricRepr> for SkewSymmetric {
+    type Error = Error;
+    fn try_from(r: SkewSymmetricRepr) -> Result<Self> {
+        Self::new(r.0)
+    }
+}
 
 impl SkewSymmetric {
     /// Checked constructor.
@@ -135,8 +152,25 @@ impl SkewSymmetric {
 /// assert!(Dissipation::new(DMatrix::from_row_slice(1, 1, &[-0.1])).is_err());
 /// ```
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "DissipationRepr")
+)]
 pub struct Dissipation(DMatrix<f64>);
+
+/// The serialised matrix of a [`Dissipation`], checked by [`Dissipation::new`] on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct DissipationRepr(DMatrix<f64>);
+
+#[cfg(feature = "serde")]
+impl TryFrom<DissipationRepr> for Dissipation {
+    type Error = Error;
+    fn try_from(r: DissipationRepr) -> Result<Self> {
+        Self::new(r.0)
+    }
+}
 
 impl Dissipation {
     /// Checked constructor.

@@ -142,12 +142,35 @@ where
 /// approx::assert_relative_eq!(pb.supplied, 0.5 * 0.4 / m, epsilon = 1e-15);
 /// ```
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "LinearPhsRepr")
+)]
 pub struct LinearPhs {
     q: DMatrix<f64>,
     j: SkewSymmetric,
     r: Dissipation,
     g: DMatrix<f64>,
+}
+
+/// The serialised fields of a [`LinearPhs`], checked by [`LinearPhs::new`] (and `J`, `R` by
+/// their own constructors) on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct LinearPhsRepr {
+    q: DMatrix<f64>,
+    j: SkewSymmetric,
+    r: Dissipation,
+    g: DMatrix<f64>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<LinearPhsRepr> for LinearPhs {
+    type Error = Error;
+    fn try_from(r: LinearPhsRepr) -> Result<Self> {
+        Self::new(r.q, r.j, r.r, r.g)
+    }
 }
 
 impl LinearPhs {

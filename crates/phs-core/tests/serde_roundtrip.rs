@@ -3,13 +3,17 @@
 //! dev-dependency enables its exact `float_roundtrip` parser). JSON has no infinity: the default
 //! `h_max = ∞` is written as `null` and reading it back is a typed serde error, not a panic.
 //! Structure-carrying model types (`LinearPhs`, `SkewSymmetric`, `Dissipation`,
-//! `DiracStructure`) are serialize-only: their JSON holds the matrices, and the validating
-//! constructors rebuild the same value from them.
+//! `DiracStructure`) are deserialised through their validating constructors: their JSON holds
+//! the matrices, the constructors rebuild the same value from them, and invalid JSON gives
+//! `phs_core::Error` (shown by serde through its Display).
 #![cfg(feature = "serde")]
 
 use nalgebra::{DMatrix, DVector};
 use phs_core::ode::{Direction, EventFn, FnSystem, Method, Record, SolverOptions, solve};
-use phs_core::{Dissipation, LedgerMethod, LinearPhs, SkewSymmetric, simulate_ledger};
+use phs_core::{
+    Causality, DiracStructure, Dissipation, LedgerMethod, LinearPhs, Port, SkewSymmetric,
+    simulate_ledger,
+};
 
 /// Serialize to JSON text and read it back.
 fn json_round_trip<T: serde::Serialize + serde::de::DeserializeOwned>(x: &T) -> T {
@@ -123,4 +127,49 @@ mod finite_numbers {
             prop_assert_eq!(back.atol.to_bits(), atol.to_bits());
         }
     }
+}
+
+/// Deserialise `T` from the JSON of `v` and return the error message (must fail).
+fn rejection<T: serde::de::DeserializeOwned + std::fmt::Debug>(v: &serde_json::Value) -> String {
+    serde_json::from_value::<T>(v.clone())
+        .unwrap_err()
+        .to_string()
+}
+
+#[test]
+fn structure_types_deserialise_through_their_constructors() {
+    let sys = oscillator();
+    assert_eq!(json_round_trip(&sys), sys);
+    let j = SkewSymmetric::new(DMatrix::from_row_slice(2, 2, &[0.0, 0.7, -0.7, 0.0])).unwrap();
+    assert_eq!(json_round_trip(&j), j);
+    let r = Dissipation::new(DMatrix::from_row_slice(2, 2, &[0.2, 0.1, 0.1, 0.3])).unwrap();
+    assert_eq!(json_round_trip(&r), r);
+
+    // A symmetric matrix is not a structure matrix J, a negative one is not a dissipation R.
+    let sym = serde_json::to_value(DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 1.0, 0.0])).unwrap();
+    assert!(rejection::<SkewSymmetric>(&sym).contains("skew-symmetric"));
+    let neg = serde_json::to_value(DMatrix::from_row_slice(1, 1, &[-0.1])).unwrap();
+    assert!(rejection::<Dissipation>(&neg).contains("positive semi-definite"));
+
+    // LinearPhs: an input map g with the wrong number of rows; a J that is not skew.
+    let mut v = serde_json::to_value(&sys).unwrap();
+    v["g"] = serde_json::to_value(DMatrix::from_row_slice(3, 1, &[0.0, 1.0, 0.0])).unwrap();
+    assert!(rejection::<LinearPhs>(&v).contains("`g rows`"));
+    let mut v = serde_json::to_value(&sys).unwrap();
+    v["j"] = sym;
+    assert!(rejection::<LinearPhs>(&v).contains("skew-symmetric"));
+}
+
+#[test]
+fn dirac_structure_deserialises_through_from_kernel() {
+    let d = SkewSymmetric::new(DMatrix::from_row_slice(2, 2, &[0.0, 0.7, -0.7, 0.0])).unwrap();
+    let ports = vec![Port::new("S", 1), Port::new("C", 1)];
+    let dirac =
+        DiracStructure::from_hybrid(ports, &[Causality::EffortIn, Causality::FlowIn], &d).unwrap();
+    // from_kernel re-orthonormalises: the same subspace, the matrices up to round-off.
+    assert!(json_round_trip(&dirac).same_subspace(&dirac));
+
+    let mut v = serde_json::to_value(&dirac).unwrap();
+    v["ports"][1]["name"] = "S".into();
+    assert!(rejection::<DiracStructure>(&v).contains("port `S`: used twice"));
 }
