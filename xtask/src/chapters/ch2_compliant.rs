@@ -1102,7 +1102,7 @@ fn basin(ctx: &Ctx) -> Result<ChapterPart> {
     let id = "ch2.compliant_basin";
     let e = err(id);
     let mut part = ChapterPart::new();
-    let n = ctx.pick(4, 30);
+    let n = ctx.pick(4, 60);
     // deviations scaled by θ = 0.4 and θ̇ = 0.8 (report)
     let range = 0.075;
     let mut svgs = Vec::new();
