@@ -1,6 +1,7 @@
 //! Hot paths of the compliant-contact walker (report §2.2): one stride from the γ = 0.009
 //! fixed point at the report's tolerance 1e-10 with the stiff (Radau5) and the explicit
-//! (Dopri5) integrator, and one basin cell (a perturbed start walked until it converges).
+//! (Dopri5) integrator, one stride with the variational equations (sensitivities), and one
+//! basin cell (a perturbed start walked until it converges).
 //! Short measurement times for 2 cores.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -37,6 +38,14 @@ fn stride(c: &mut Criterion) {
             b.iter(|| w.stride(black_box(&start), &opts).expect("stride"))
         });
     }
+    // the stride with the variational equations (one stride-map Jacobian, 8 × 8)
+    let opts = CompliantOptions::new(1e-10, 1e-10, Integrator::Radau5).expect("valid");
+    c.bench_function("compliant_stride_sensitivity_radau5_1e-10", |b| {
+        b.iter(|| {
+            w.stride_with_sensitivity(black_box(&start), &opts)
+                .expect("stride")
+        })
+    });
 }
 
 fn basin_cell(c: &mut Criterion) {
