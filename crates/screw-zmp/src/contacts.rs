@@ -32,10 +32,30 @@ use crate::zmp::{GroundPlane, ZmpOptions};
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "PointContactRepr")
+)]
 pub struct PointContact {
     point: Point3<f64>,
     force: Vector3<f64>,
+}
+
+/// The serialised fields of a [`PointContact`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct PointContactRepr {
+    point: Point3<f64>,
+    force: Vector3<f64>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<PointContactRepr> for PointContact {
+    type Error = Error;
+    fn try_from(r: PointContactRepr) -> Result<Self> {
+        Self::new(r.point, r.force)
+    }
 }
 
 impl PointContact {

@@ -216,7 +216,7 @@ impl std::fmt::Display for Condition {
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TwoComponents {
     /// v₁, v₂ (N for forces/finite pitch, N·m for pure moments).
     pub intensities: [f64; 2],
@@ -528,7 +528,7 @@ pub fn dec2_moment_into_moments(
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ForcePlusMoment {
     /// v'_f (N), signed along the force axis direction.
     pub force_intensity: f64,

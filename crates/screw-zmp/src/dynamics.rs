@@ -37,13 +37,42 @@ pub const STANDARD_GRAVITY: f64 = 9.806_65;
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "CentroidalMotionRepr")
+)]
 pub struct CentroidalMotion {
     mass: f64,
     com: Point3<f64>,
     com_acceleration: Vector3<f64>,
     angular_momentum_rate: Vector3<f64>,
     gravity: Vector3<f64>,
+}
+
+/// The serialised fields of a [`CentroidalMotion`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct CentroidalMotionRepr {
+    mass: f64,
+    com: Point3<f64>,
+    com_acceleration: Vector3<f64>,
+    angular_momentum_rate: Vector3<f64>,
+    gravity: Vector3<f64>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<CentroidalMotionRepr> for CentroidalMotion {
+    type Error = Error;
+    fn try_from(r: CentroidalMotionRepr) -> Result<Self> {
+        Self::new(
+            r.mass,
+            r.com,
+            r.com_acceleration,
+            r.angular_momentum_rate,
+            r.gravity,
+        )
+    }
 }
 
 impl CentroidalMotion {

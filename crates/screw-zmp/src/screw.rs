@@ -17,10 +17,30 @@ use crate::spatial::{UnitAxis, Wrench};
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "LineRepr")
+)]
 pub struct Line {
     point: Point3<f64>,
     direction: UnitAxis,
+}
+
+/// The serialised fields of a [`Line`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct LineRepr {
+    point: Point3<f64>,
+    direction: UnitAxis,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<LineRepr> for Line {
+    type Error = Error;
+    fn try_from(r: LineRepr) -> Result<Self> {
+        Self::new(r.point, r.direction)
+    }
 }
 
 impl Line {
@@ -136,10 +156,30 @@ impl Pitch {
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "ScrewRepr")
+)]
 pub struct Screw {
     axis: Line,
     pitch: Pitch,
+}
+
+/// The serialised fields of a [`Screw`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct ScrewRepr {
+    axis: Line,
+    pitch: Pitch,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<ScrewRepr> for Screw {
+    type Error = Error;
+    fn try_from(r: ScrewRepr) -> Result<Self> {
+        Self::new(r.axis, r.pitch)
+    }
 }
 
 impl Screw {
@@ -374,7 +414,7 @@ impl Wrench {
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct WrenchOnScrew {
     /// The screw; its axis point is the one closest to the origin, its direction f/|f|.
     pub screw: Screw,

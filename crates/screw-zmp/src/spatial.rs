@@ -33,8 +33,34 @@ use crate::error::{Error, Result, check_f64, check_overflow_vec, check_vec};
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "UnitAxisRepr")
+)]
 pub struct UnitAxis(Unit<Vector3<f64>>);
+/// The serialised fields of a [`UnitAxis`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct UnitAxisRepr(Vector3<f64>);
+
+#[cfg(feature = "serde")]
+impl TryFrom<UnitAxisRepr> for UnitAxis {
+    type Error = Error;
+    /// Validated by [`UnitAxis::new`]; a vector that is already unit to round-off
+    /// (`|‖v‖ − 1| ≤ UNIT_ROUND_TRIP_TOL`) is kept bitwise, so that a serialised axis reads back
+    /// equal (renormalising moves it by an ulp).
+    fn try_from(r: UnitAxisRepr) -> Result<Self> {
+        /// A few ulps of 1: the norm error of a normalised f64 vector.
+        const UNIT_ROUND_TRIP_TOL: f64 = 4.0 * f64::EPSILON;
+        let normalised = Self::new(r.0)?;
+        if (r.0.norm() - 1.0).abs() <= UNIT_ROUND_TRIP_TOL {
+            Ok(Self::new_unchecked(r.0))
+        } else {
+            Ok(normalised)
+        }
+    }
+}
 
 impl UnitAxis {
     /// Normalises `v`.
@@ -156,10 +182,30 @@ impl UnitAxis {
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "WrenchRepr")
+)]
 pub struct Wrench {
     moment: Vector3<f64>,
     force: Vector3<f64>,
+}
+
+/// The serialised fields of a [`Wrench`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct WrenchRepr {
+    moment: Vector3<f64>,
+    force: Vector3<f64>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<WrenchRepr> for Wrench {
+    type Error = Error;
+    fn try_from(r: WrenchRepr) -> Result<Self> {
+        Self::new(r.moment, r.force)
+    }
 }
 
 impl Wrench {
@@ -432,10 +478,30 @@ impl Wrench {
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "TwistRepr")
+)]
 pub struct Twist {
     angular: Vector3<f64>,
     linear: Vector3<f64>,
+}
+
+/// The serialised fields of a [`Twist`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct TwistRepr {
+    angular: Vector3<f64>,
+    linear: Vector3<f64>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<TwistRepr> for Twist {
+    type Error = Error;
+    fn try_from(r: TwistRepr) -> Result<Self> {
+        Self::new(r.angular, r.linear)
+    }
 }
 
 impl Twist {

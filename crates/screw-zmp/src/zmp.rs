@@ -33,9 +33,28 @@ pub const DEFAULT_MIN_NORMAL_FORCE: f64 = 1e-6;
 /// assert!(ZmpOptions::new(f64::NAN).is_err());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "ZmpOptionsRepr")
+)]
 pub struct ZmpOptions {
     min_normal_force: f64,
+}
+
+/// The serialised fields of a [`ZmpOptions`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct ZmpOptionsRepr {
+    min_normal_force: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<ZmpOptionsRepr> for ZmpOptions {
+    type Error = Error;
+    fn try_from(r: ZmpOptionsRepr) -> Result<Self> {
+        Self::new(r.min_normal_force)
+    }
 }
 
 impl Default for ZmpOptions {
@@ -92,10 +111,30 @@ impl ZmpOptions {
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "GroundPlaneRepr")
+)]
 pub struct GroundPlane {
     point: Point3<f64>,
     normal: UnitAxis,
+}
+
+/// The serialised fields of a [`GroundPlane`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct GroundPlaneRepr {
+    point: Point3<f64>,
+    normal: UnitAxis,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<GroundPlaneRepr> for GroundPlane {
+    type Error = Error;
+    fn try_from(r: GroundPlaneRepr) -> Result<Self> {
+        Self::new(r.point, r.normal)
+    }
 }
 
 impl GroundPlane {
@@ -424,7 +463,7 @@ pub fn zmp_on_plane(w_ao_a: &Wrench, plane: &GroundPlane, opts: &ZmpOptions) -> 
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ZmpConstruction {
     /// The screw of the wrench (Poinsot) and its intensity v = |f|.
     pub screw: WrenchOnScrew,

@@ -1,12 +1,16 @@
 //! With the `serde` feature: ZMP results and pitches survive a JSON round trip unchanged
 //! (bitwise: serde_json writes the shortest round-tripping decimal and the dev-dependency
 //! enables its exact `float_roundtrip` parser). Constructor-validated geometric types (`Wrench`,
-//! `Twist`, `UnitAxis`, `Line`, `GroundPlane`, ...) are serialize-only: their JSON holds the
-//! components, and the constructor rebuilds the same value from them.
+//! `Twist`, `UnitAxis`, `Line`, `Screw`, `GroundPlane`, `ZmpOptions`, `PointContact`,
+//! `CentroidalMotion`) are deserialised through their constructors: invalid JSON gives
+//! `screw_zmp::Error` (serde shows its message, which names the field).
 #![cfg(feature = "serde")]
 
 use nalgebra::{Point3, Vector3};
-use screw_zmp::{GroundPlane, Pitch, UnitAxis, Wrench, Zmp, ZmpOptions, zmp_on_plane};
+use screw_zmp::{
+    CentroidalMotion, GroundPlane, Line, Pitch, PointContact, Screw, Twist, UnitAxis, Wrench, Zmp,
+    ZmpConstruction, ZmpOptions, zmp_on_plane,
+};
 
 /// Serialize to JSON text and read it back.
 fn json_round_trip<T: serde::Serialize + serde::de::DeserializeOwned>(x: &T) -> T {
@@ -47,4 +51,67 @@ fn wrench_json_rebuilds_the_wrench_through_its_constructor() {
     let v = serde_json::to_value(w).unwrap();
     let vec3 = |k: &str| serde_json::from_value::<Vector3<f64>>(v[k].clone()).unwrap();
     assert_eq!(Wrench::new(vec3("moment"), vec3("force")).unwrap(), w);
+}
+
+/// Deserialise `T` from `v` and return the error message (must fail).
+fn rejection<T: serde::de::DeserializeOwned + std::fmt::Debug>(v: &serde_json::Value) -> String {
+    serde_json::from_value::<T>(v.clone())
+        .unwrap_err()
+        .to_string()
+}
+
+#[test]
+fn validated_types_deserialise_through_their_constructors() {
+    let axis = UnitAxis::new(Vector3::new(0.0, 0.6, 0.8)).unwrap();
+    assert_eq!(json_round_trip(&axis), axis);
+    let w = ground_reaction();
+    assert_eq!(json_round_trip(&w), w);
+    let t = Twist::new(Vector3::new(0.1, -0.2, 0.3), Vector3::new(1.0, 0.0, -0.5)).unwrap();
+    assert_eq!(json_round_trip(&t), t);
+    let line = Line::new(Point3::new(1.0, 0.0, 0.0), UnitAxis::z()).unwrap();
+    assert_eq!(json_round_trip(&line), line);
+    let screw = Screw::new(line, Pitch::Finite(-0.07)).unwrap();
+    assert_eq!(json_round_trip(&screw), screw);
+    let opts = ZmpOptions::new(0.5).unwrap();
+    assert_eq!(json_round_trip(&opts), opts);
+    let plane = GroundPlane::new(Point3::new(0.0, 0.0, 0.1), UnitAxis::z()).unwrap();
+    assert_eq!(json_round_trip(&plane), plane);
+    let contact =
+        PointContact::new(Point3::new(0.1, 0.0, 0.0), Vector3::new(0.0, 0.0, 300.0)).unwrap();
+    assert_eq!(json_round_trip(&contact), contact);
+    let body = CentroidalMotion::new(
+        60.0,
+        Point3::new(0.0, 0.0, 0.9),
+        Vector3::new(0.3, 0.0, 0.0),
+        Vector3::zeros(),
+        CentroidalMotion::gravity_down_z(),
+    )
+    .unwrap();
+    assert_eq!(json_round_trip(&body), body);
+
+    // The zero vector is no axis, a zero mass no body: rejected, the message names the problem.
+    let zero = serde_json::to_value(Vector3::<f64>::zeros()).unwrap();
+    assert!(rejection::<UnitAxis>(&zero).contains("zero vector"));
+    let mut v = serde_json::to_value(plane).unwrap();
+    v["normal"] = zero;
+    assert!(rejection::<GroundPlane>(&v).contains("zero vector"));
+    let mut v = serde_json::to_value(line).unwrap();
+    v["direction"] = serde_json::to_value(Vector3::<f64>::zeros()).unwrap();
+    assert!(rejection::<Line>(&v).contains("zero vector"));
+    let mut v = serde_json::to_value(body).unwrap();
+    v["mass"] = 0.0.into();
+    assert!(rejection::<CentroidalMotion>(&v).contains("mass"));
+    // `ZmpOptions`, `Wrench`, `Twist`, `PointContact` accept every finite number, and JSON
+    // (serde_json) has no NaN or infinity: they have no invalid JSON value beyond a serde error.
+    assert!(serde_json::from_str::<ZmpOptions>(r#"{"min_normal_force":null}"#).is_err());
+}
+
+#[test]
+fn results_holding_validated_types_round_trip() {
+    let w = ground_reaction();
+    let on_screw = w.screw_form().unwrap();
+    assert_eq!(json_round_trip(&on_screw), on_screw);
+    let plane = GroundPlane::new(Point3::origin(), UnitAxis::z()).unwrap();
+    let construction = ZmpConstruction::new(&w, &plane, &ZmpOptions::default()).unwrap();
+    assert_eq!(json_round_trip(&construction), construction);
 }
