@@ -100,11 +100,12 @@ const FP_TOL: f64 = 1e-9;
 /// Distance in (θ, θ̇) to the cycle that counts as converged (rad, rad/s): 1e-6, far below
 /// any perturbation studied and far above the map's integration error (≈ 1e-8).
 const CONV_TOL: f64 = 1e-6;
-/// Convergence distance of trials with compliant legs (rad, rad/s): the 10⁻¹⁰ stride map of
-/// the compliant-leg walker is not smooth at the 10⁻⁵ level (an unperturbed walk on the cycle
-/// at γ = 0.007, K = 218.4 settles to 10⁻¹² and then jumps by 1.5·10⁻⁵, again and again: a
-/// contact event resolved differently), so 1e-6 is unreachable there; 1e-4 is 7× above those
-/// jumps and ≈ 100× below the section deviations a 1-mm step-down causes.
+/// Convergence distance of trials with compliant legs (rad, rad/s): 1e-4, ≈ 100× below the
+/// section deviations a 1-mm step-down causes. Chosen when the 10⁻¹⁰ stride map of the
+/// compliant-leg walker was not smooth at the 10⁻⁵ level (before commit db1197e an unperturbed
+/// walk on the cycle at γ = 0.007, K = 218.4 settled to 10⁻¹² and then jumped by 1.5·10⁻⁵, a
+/// contact event resolved differently); the new stride map has no such jumps, and 1e-6 gives
+/// the same results except at K = 320 on some slopes (docs/models/compliant-walker.md).
 const CONV_TOL_LEGS: f64 = 1e-4;
 /// Largest number of strides of a convergence trial (the report's 50-step criterion).
 const MAX_STEPS: usize = 50;
@@ -1173,10 +1174,10 @@ fn basin(ctx: &Ctx) -> Result<ChapterPart> {
                 "{inside} of {n}×{n} initial conditions converge (fraction in `ours`); grid \
                  Δθ/0.4, Δθ̇/0.8 ∈ [−{range}, {range}] around the post-impact state (θ*, θ̇ and φ̇ \
                  at the trailing foot's lift-off) with the contact at rest (see \
-                 docs/models/compliant-walker.md). Full grid 30 × 30, not the issue's 60 × 60: \
-                 measured 178 s for 2 × 40 × 40 cells on 2 (shared) cores, so 2 × 60 × 60 would \
-                 take ≈ 7 min, beyond the 10-minute budget of the full run with the other \
-                 chapters."
+                 docs/models/compliant-walker.md). Grid {n} × {n}; the full run uses 60 × 60, \
+                 the issue's minimum (its time per slope is in docs/performance.md); a cell \
+                 counts as converged once within {CONV_TOL} of the cycle \
+                 (docs/models/compliant-walker-numerics.md)."
             ),
         ));
     }
