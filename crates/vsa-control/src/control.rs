@@ -34,9 +34,28 @@ const SPLIT_FLUSH_RELATIVE: f64 = 1e-80;
 /// assert!(vsa_control::ForceLaw::new(0.0).is_err());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "ForceLawRepr")
+)]
 pub struct ForceLaw {
     gain: f64,
+}
+
+/// The serialised fields of a [`ForceLaw`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct ForceLawRepr {
+    gain: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<ForceLawRepr> for ForceLaw {
+    type Error = Error;
+    fn try_from(r: ForceLawRepr) -> Result<Self> {
+        Self::new(r.gain)
+    }
 }
 
 impl ForceLaw {
@@ -71,10 +90,30 @@ impl ForceLaw {
 /// assert_eq!(law.rate(180.0), 100.0);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "StiffnessLawRepr")
+)]
 pub struct StiffnessLaw {
     target: f64,
     gain: f64,
+}
+
+/// The serialised fields of a [`StiffnessLaw`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct StiffnessLawRepr {
+    target: f64,
+    gain: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<StiffnessLawRepr> for StiffnessLaw {
+    type Error = Error;
+    fn try_from(r: StiffnessLawRepr) -> Result<Self> {
+        Self::new(r.target, r.gain)
+    }
 }
 
 impl StiffnessLaw {
@@ -126,10 +165,30 @@ impl StiffnessLaw {
 /// assert!(vsa_control::EnergyWeight::new(0.0, 1e-3).is_err());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "EnergyWeightRepr")
+)]
 pub struct EnergyWeight {
     floor: f64,
     energy_scale: f64,
+}
+
+/// The serialised fields of a [`EnergyWeight`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct EnergyWeightRepr {
+    floor: f64,
+    energy_scale: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<EnergyWeightRepr> for EnergyWeight {
+    type Error = Error;
+    fn try_from(r: EnergyWeightRepr) -> Result<Self> {
+        Self::new(r.floor, r.energy_scale)
+    }
 }
 
 impl EnergyWeight {
@@ -363,7 +422,7 @@ impl Demand {
 
 /// The three controllers of section 5.1.2.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Controller {
     /// Nominal control (5.8): `q̇_n = V⁺(Ḟ − (L_{v_r}F) ṙ)`.
     Nominal,

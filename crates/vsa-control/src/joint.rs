@@ -23,9 +23,28 @@ use crate::field::ControlPoint;
 /// assert!(vsa_control::LinearJoint::new(-1.0).is_err());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "LinearJointRepr")
+)]
 pub struct LinearJoint {
     mass: f64,
+}
+
+/// The serialised fields of a [`LinearJoint`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct LinearJointRepr {
+    mass: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<LinearJointRepr> for LinearJoint {
+    type Error = Error;
+    fn try_from(r: LinearJointRepr) -> Result<Self> {
+        Self::new(r.mass)
+    }
 }
 
 impl LinearJoint {
@@ -53,10 +72,30 @@ impl LinearJoint {
 /// assert_eq!(pd.force(0.1, 0.0, 0.0, 0.0), 5.0);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "PdGainsRepr")
+)]
 pub struct PdGains {
     kp: f64,
     kv: f64,
+}
+
+/// The serialised fields of a [`PdGains`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct PdGainsRepr {
+    kp: f64,
+    kv: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<PdGainsRepr> for PdGains {
+    type Error = Error;
+    fn try_from(r: PdGainsRepr) -> Result<Self> {
+        Self::new(r.kp, r.kv)
+    }
 }
 
 impl PdGains {
@@ -98,10 +137,30 @@ impl PdGains {
 /// approx::assert_abs_diff_eq!(v, 0.0, epsilon = 1e-15);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "SineReferenceRepr")
+)]
 pub struct SineReference {
     amplitude: f64,
     frequency: f64,
+}
+
+/// The serialised fields of a [`SineReference`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct SineReferenceRepr {
+    amplitude: f64,
+    frequency: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<SineReferenceRepr> for SineReference {
+    type Error = Error;
+    fn try_from(r: SineReferenceRepr) -> Result<Self> {
+        Self::new(r.amplitude, r.frequency)
+    }
 }
 
 impl SineReference {
@@ -149,11 +208,32 @@ impl SineReference {
 /// assert_eq!((d.force(), d.t_on(), d.t_off()), (2.0, 5.0, 6.0));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "DisturbanceRepr")
+)]
 pub struct Disturbance {
     force: f64,
     t_on: f64,
     t_off: f64,
+}
+
+/// The serialised fields of a [`Disturbance`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct DisturbanceRepr {
+    force: f64,
+    t_on: f64,
+    t_off: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<DisturbanceRepr> for Disturbance {
+    type Error = Error;
+    fn try_from(r: DisturbanceRepr) -> Result<Self> {
+        Self::new(r.force, r.t_on, r.t_off)
+    }
 }
 
 impl Disturbance {
@@ -214,10 +294,30 @@ impl Disturbance {
 /// assert!(vsa_control::Stroke::new(&[1.0], &[0.0]).is_err());
 /// ```
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "StrokeRepr")
+)]
 pub struct Stroke {
     lo: Vec<f64>,
     hi: Vec<f64>,
+}
+
+/// The serialised fields of a [`Stroke`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct StrokeRepr {
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<StrokeRepr> for Stroke {
+    type Error = Error;
+    fn try_from(r: StrokeRepr) -> Result<Self> {
+        Self::new(&r.lo, &r.hi)
+    }
 }
 
 impl Stroke {

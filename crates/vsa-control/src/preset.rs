@@ -54,7 +54,7 @@ impl ControllerKind {
 /// assert!(run.ledger.max_abs_residual() < 1e-8);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DisturbanceExperiment {
     /// vsaUT spring constant k (N/m).
     pub spring_constant: f64,

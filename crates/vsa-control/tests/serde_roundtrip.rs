@@ -1,8 +1,9 @@
 //! With the `serde` feature: the two-mass joint presets, the motor models and an energy result
 //! survive a JSON round trip unchanged (bitwise: serde_json writes the shortest round-tripping
 //! decimal and the dev-dependency enables its exact `float_roundtrip` parser). Types with
-//! private, constructor-validated fields (`Disturbance`, `ForceLaw`, ...) are serialize-only:
-//! their JSON carries every field, and the constructor rebuilds the same value from it.
+//! private, constructor-validated fields (`Disturbance`, `ForceLaw`, `Stroke`, ...) are
+//! deserialised through their constructors: invalid JSON gives `vsa_control::Error` (serde
+//! shows its message, which names the field).
 #![cfg(feature = "serde")]
 
 use vsa_control::{
@@ -73,4 +74,52 @@ fn validated_types_serialize_what_their_constructor_needs() {
         Disturbance::new(f("force"), f("t_on"), f("t_off")).unwrap(),
         d
     );
+}
+
+/// Deserialise `T` from `json` and return the error message (must fail).
+fn rejection<T: serde::de::DeserializeOwned + std::fmt::Debug>(json: &str) -> String {
+    serde_json::from_str::<T>(json).unwrap_err().to_string()
+}
+
+#[test]
+fn validated_types_deserialise_through_their_constructors() {
+    use vsa_control::{
+        Controller, DisturbanceExperiment, EnergyWeight, ForceLaw, LinearJoint, PdGains,
+        SineReference, StiffnessLaw, Stroke,
+    };
+    let joint = LinearJoint::new(0.8).unwrap();
+    assert_eq!(json_round_trip(&joint), joint);
+    let gains = PdGains::new(400.0, 12.0).unwrap();
+    assert_eq!(json_round_trip(&gains), gains);
+    let sine = SineReference::new(0.01, 0.5).unwrap();
+    assert_eq!(json_round_trip(&sine), sine);
+    let d = Disturbance::report_d5_1();
+    assert_eq!(json_round_trip(&d), d);
+    let stroke = Stroke::new(&[-0.5, 0.0], &[0.5, 1.0]).unwrap();
+    assert_eq!(json_round_trip(&stroke), stroke);
+    let law = StiffnessLaw::new(300.0, 5.0).unwrap();
+    assert_eq!(json_round_trip(&law), law);
+    let weight = EnergyWeight::new(1.0, 1e-3).unwrap();
+    assert_eq!(json_round_trip(&weight), weight);
+    let force = ForceLaw::new(50.0).unwrap();
+    assert_eq!(json_round_trip(&force), force);
+    let c = Controller::StiffnessRegulated { weight, law };
+    assert_eq!(json_round_trip(&c), c);
+    let exp = DisturbanceExperiment::ours();
+    assert_eq!(json_round_trip(&exp), exp);
+
+    assert!(rejection::<LinearJoint>(r#"{"mass":-1.0}"#).contains("mass"));
+    assert!(rejection::<PdGains>(r#"{"kp":0.0,"kv":1.0}"#).contains("kp"));
+    assert!(rejection::<PdGains>(r#"{"kp":1.0,"kv":-1.0}"#).contains("kv"));
+    assert!(
+        rejection::<SineReference>(r#"{"amplitude":0.1,"frequency":0.0}"#).contains("frequency")
+    );
+    assert!(rejection::<ForceLaw>(r#"{"gain":-2.0}"#).contains("gain"));
+    assert!(rejection::<StiffnessLaw>(r#"{"target":-1.0,"gain":1.0}"#).contains("target"));
+    assert!(rejection::<EnergyWeight>(r#"{"floor":0.0,"energy_scale":1.0}"#).contains("floor"));
+    assert!(!rejection::<Stroke>(r#"{"lo":[1.0],"hi":[0.0]}"#).is_empty());
+    assert!(!rejection::<Disturbance>(r#"{"force":1.0,"t_on":6.0,"t_off":5.0}"#).is_empty());
+    // The nested EnergyWeight of a Controller goes through its constructor too.
+    let bad = r#"{"EnergyEfficient":{"floor":-1.0,"energy_scale":1.0}}"#;
+    assert!(rejection::<Controller>(bad).contains("floor"));
 }
