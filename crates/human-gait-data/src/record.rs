@@ -150,7 +150,11 @@ pub struct GaitEvents {
 /// The record may extend beyond the stride (Appendix A covers 1.5 s); analyses use
 /// [`GaitRecord::resample_cycle`] to obtain the stride on a % of cycle axis.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "GaitRecordRepr")
+)]
 pub struct GaitRecord {
     body_mass_kg: f64,
     time_s: Vec<f64>,
@@ -158,6 +162,30 @@ pub struct GaitRecord {
     ankle: JointSeries,
     vertical_grf_n_per_kg: Option<Vec<f64>>,
     events: GaitEvents,
+}
+
+/// The serialised fields of a [`GaitRecord`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct GaitRecordRepr {
+    body_mass_kg: f64,
+    time_s: Vec<f64>,
+    knee: JointSeries,
+    ankle: JointSeries,
+    vertical_grf_n_per_kg: Option<Vec<f64>>,
+    events: GaitEvents,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<GaitRecordRepr> for GaitRecord {
+    type Error = Error;
+    fn try_from(r: GaitRecordRepr) -> Result<Self> {
+        let record = Self::new(r.body_mass_kg, r.time_s, r.knee, r.ankle, r.events)?;
+        match r.vertical_grf_n_per_kg {
+            Some(grf) => record.with_vertical_grf(grf),
+            None => Ok(record),
+        }
+    }
 }
 
 impl GaitRecord {
@@ -340,7 +368,11 @@ fn check_event(event: &'static str, t: f64, min_s: f64, max_s: f64) -> Result<()
 /// Energy of a power trace: `E = T/100 · ∫ P d(%)` (J/kg). A cycle record is periodic: when the
 /// last sample is below 100 % the constructor repeats the 0 % sample at 100 %.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "CycleRecordRepr")
+)]
 pub struct CycleRecord {
     stride_time_s: f64,
     body_mass_kg: f64,
@@ -350,6 +382,37 @@ pub struct CycleRecord {
     vertical_grf_n_per_kg: Option<Vec<f64>>,
     toe_off_pct: Option<f64>,
     push_off_pct: Option<f64>,
+}
+
+/// The serialised fields of a [`CycleRecord`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct CycleRecordRepr {
+    stride_time_s: f64,
+    body_mass_kg: f64,
+    percent: Vec<f64>,
+    knee: JointSeries,
+    ankle: JointSeries,
+    vertical_grf_n_per_kg: Option<Vec<f64>>,
+    toe_off_pct: Option<f64>,
+    push_off_pct: Option<f64>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<CycleRecordRepr> for CycleRecord {
+    type Error = Error;
+    fn try_from(r: CycleRecordRepr) -> Result<Self> {
+        Self::new(
+            r.stride_time_s,
+            r.body_mass_kg,
+            r.percent,
+            r.knee,
+            r.ankle,
+            r.vertical_grf_n_per_kg,
+            r.toe_off_pct,
+            r.push_off_pct,
+        )
+    }
 }
 
 impl CycleRecord {

@@ -1,8 +1,8 @@
 //! With the `serde` feature: gait series, phase windows and fit results survive a JSON round
 //! trip unchanged (bitwise: serde_json writes the shortest round-tripping decimal and the
 //! dev-dependency enables its exact `float_roundtrip` parser). `CycleRecord` and `GaitRecord`
-//! (private fields checked by their constructors) are serialize-only: their JSON carries every
-//! field, and the constructor rebuilds the same record from it.
+//! (private fields checked by their constructors) are deserialised through their constructors:
+//! invalid JSON gives `human_gait_data::Error` (serde shows its message).
 #![cfg(feature = "serde")]
 
 use human_gait_data::fit_linear;
@@ -73,4 +73,43 @@ fn cycle_record_json_rebuilds_the_record_through_its_constructor() {
     )
     .unwrap();
     assert_eq!(rebuilt, c);
+}
+
+#[test]
+fn records_deserialise_through_their_constructors() {
+    use human_gait_data::{GaitEvents, GaitRecord};
+    let c = cycle();
+    assert_eq!(json_round_trip(&c), c);
+    let mut v = serde_json::to_value(&c).unwrap();
+    v["stride_time_s"] = (-1.0).into();
+    let err = serde_json::from_value::<CycleRecord>(v).unwrap_err();
+    assert!(err.to_string().contains("stride_time_s"), "{err}");
+
+    let t: Vec<f64> = (0..11).map(|i| 0.1 * f64::from(i)).collect();
+    let events = GaitEvents {
+        heel_strike_s: 0.0,
+        next_heel_strike_s: 1.0,
+        toe_off_s: Some(0.6),
+        push_off_s: None,
+    };
+    let r = GaitRecord::new(
+        70.0,
+        t,
+        JointSeries::angles(vec![0.1; 11]),
+        JointSeries::angles(vec![0.0; 11]),
+        events,
+    )
+    .unwrap()
+    .with_vertical_grf(vec![9.81; 11])
+    .unwrap();
+    assert_eq!(json_round_trip(&r), r);
+    let mut v = serde_json::to_value(&r).unwrap();
+    v["body_mass_kg"] = 0.0.into();
+    let err = serde_json::from_value::<GaitRecord>(v).unwrap_err();
+    assert!(err.to_string().contains("body_mass_kg"), "{err}");
+    // A GRF series of the wrong length is caught by `with_vertical_grf`.
+    let mut v = serde_json::to_value(&r).unwrap();
+    v["vertical_grf_n_per_kg"] = serde_json::json!([9.81, 9.81]);
+    let err = serde_json::from_value::<GaitRecord>(v).unwrap_err();
+    assert!(err.to_string().contains("vertical GRF"), "{err}");
 }
