@@ -32,18 +32,57 @@ use crate::flow::Autonomous;
 /// # Ok::<(), gait_limit_cycle::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "VanDerPolRepr")
+)]
 pub struct VanDerPol {
     p: OscillatorParams,
+}
+
+/// The serialised fields of a [`VanDerPol`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct VanDerPolRepr {
+    p: OscillatorParams,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<VanDerPolRepr> for VanDerPol {
+    type Error = crate::error::Error;
+    fn try_from(r: VanDerPolRepr) -> Result<Self> {
+        Self::new(r.p.mu(), r.p.k())
+    }
 }
 
 /// Parameters of the Van der Pol and Rayleigh oscillators: damping parameter μ > 0 and
 /// stiffness K > 0 (both per unit mass; μ in 1/s per unit amplitude², K in 1/s²).
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "OscillatorParamsRepr")
+)]
 pub struct OscillatorParams {
     mu: f64,
     k: f64,
+}
+
+/// The serialised fields of a [`OscillatorParams`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct OscillatorParamsRepr {
+    mu: f64,
+    k: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<OscillatorParamsRepr> for OscillatorParams {
+    type Error = crate::error::Error;
+    fn try_from(r: OscillatorParamsRepr) -> Result<Self> {
+        Self::new(r.mu, r.k)
+    }
 }
 
 impl OscillatorParams {
@@ -101,9 +140,28 @@ impl Autonomous for VanDerPol {
 
 /// Rayleigh oscillator (2.2): `ẍ + μ (ẋ² − 1) ẋ + K x = 0`, state `[x, ẋ]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "RayleighRepr")
+)]
 pub struct Rayleigh {
     p: OscillatorParams,
+}
+
+/// The serialised fields of a [`Rayleigh`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct RayleighRepr {
+    p: OscillatorParams,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<RayleighRepr> for Rayleigh {
+    type Error = crate::error::Error;
+    fn try_from(r: RayleighRepr) -> Result<Self> {
+        Self::new(r.p.mu(), r.p.k())
+    }
 }
 
 impl Rayleigh {

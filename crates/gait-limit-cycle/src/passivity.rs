@@ -54,12 +54,53 @@ fn symmetric_eigenvalues(m: DMatrix<f64>) -> Result<DVector<f64>> {
 /// A passive single-input single-output LTI system `(A, B, C)` with a quadratic storage
 /// `S = ½ xᵀ P x` certified by the KYP conditions.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "PassiveLtiRepr")
+)]
 pub struct PassiveLti {
     a: DMatrix<f64>,
     b: DVector<f64>,
     c: DVector<f64>,
     p: DMatrix<f64>,
+}
+
+/// The serialised fields of a [`PassiveLti`], checked by its constructor on deserialisation.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct PassiveLtiRepr {
+    a: DMatrix<f64>,
+    b: DVector<f64>,
+    c: DVector<f64>,
+    p: DMatrix<f64>,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<PassiveLtiRepr> for PassiveLti {
+    type Error = Error;
+    /// The sizes are checked first: [`PassiveLti::new`] panics when they disagree, JSON must
+    /// give [`Error::InvalidCount`] instead.
+    fn try_from(r: PassiveLtiRepr) -> Result<Self> {
+        let n = r.a.nrows();
+        for (name, count) in [
+            ("columns of a", r.a.ncols()),
+            ("length of b", r.b.len()),
+            ("length of c", r.c.len()),
+            ("rows of p", r.p.nrows()),
+            ("columns of p", r.p.ncols()),
+        ] {
+            if count != n {
+                return Err(Error::InvalidCount {
+                    name,
+                    count,
+                    min: n,
+                    max: n,
+                });
+            }
+        }
+        Self::new(r.a, r.b, r.c, r.p)
+    }
 }
 
 impl PassiveLti {

@@ -100,11 +100,33 @@ fn walker_action(i: usize, x: &[f64], min_angle: f64) -> GuardAction {
 /// # Ok::<(), gait_limit_cycle::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "SimplestWalkerRepr")
+)]
 pub struct SimplestWalker {
     gamma: f64,
     min_strike_angle: f64,
     ground_drop: f64,
+}
+
+/// The serialised fields of a [`SimplestWalker`], checked by its constructor on deserialisation.
+/// `min_strike_angle` is derived from the slope: the constructor recomputes it (the
+/// serialised value is ignored).
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct SimplestWalkerRepr {
+    gamma: f64,
+    ground_drop: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<SimplestWalkerRepr> for SimplestWalker {
+    type Error = crate::error::Error;
+    fn try_from(r: SimplestWalkerRepr) -> Result<Self> {
+        Self::new(r.gamma)?.with_ground_drop(r.ground_drop)
+    }
 }
 
 impl SimplestWalker {
@@ -361,11 +383,33 @@ impl CompassParams {
 /// Section chart: `z = (θ, θ̇, φ̇)` after heel strike, `lift(z) = (θ, 2θ, θ̇, φ̇)` (with m > 0 the
 /// post-impact swing velocity is not fixed by θ̇, so the section is three-dimensional).
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "CompassWalkerRepr")
+)]
 pub struct CompassWalker {
     p: CompassParams,
     min_strike_angle: f64,
     ground_drop: f64,
+}
+
+/// The serialised fields of a [`CompassWalker`], checked by its constructor on deserialisation.
+/// `min_strike_angle` is derived from the slope: the constructor recomputes it (the
+/// serialised value is ignored).
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct CompassWalkerRepr {
+    p: CompassParams,
+    ground_drop: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<CompassWalkerRepr> for CompassWalker {
+    type Error = crate::error::Error;
+    fn try_from(r: CompassWalkerRepr) -> Result<Self> {
+        Self::new(r.p).with_ground_drop(r.ground_drop)
+    }
 }
 
 /// Point-mass positions, Jacobians and velocity-product accelerations of the walker.

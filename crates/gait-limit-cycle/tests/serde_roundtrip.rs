@@ -1,8 +1,8 @@
 //! With the `serde` feature: walker presets and analysis results survive a JSON round trip
 //! unchanged (bitwise: serde_json writes the shortest round-tripping decimal and the
 //! dev-dependency enables its exact `float_roundtrip` parser). Types whose fields are private
-//! and validated by a constructor (`VanDerPol`, `SimplestWalker`, ...) are serialize-only: their
-//! JSON carries every field, and the constructor rebuilds the same value from it.
+//! and validated by a constructor (`VanDerPol`, `SimplestWalker`, `LienardDomain`, ...) are
+//! deserialised through that constructor: invalid JSON gives `gait_limit_cycle::Error`.
 #![cfg(feature = "serde")]
 
 use gait_limit_cycle::compliant::{CompliantParams, CompliantWalker, HuntCrossley};
@@ -106,4 +106,50 @@ fn lienard_domain_deserialises_through_its_constructor() {
         let err = serde_json::from_str::<LienardDomain>(json).unwrap_err();
         assert!(err.to_string().contains(field), "{json}: {err}");
     }
+}
+
+/// Deserialise `T` from `v` and return the error message (must fail).
+fn rejection<T: serde::de::DeserializeOwned + std::fmt::Debug>(v: &serde_json::Value) -> String {
+    serde_json::from_value::<T>(v.clone())
+        .unwrap_err()
+        .to_string()
+}
+
+/// Oscillators, walkers and the passive LTI block read back through their constructors.
+#[test]
+fn validated_types_deserialise_through_their_constructors() {
+    use gait_limit_cycle::{CompassWalker, OscillatorParams, PassiveLti, Rayleigh};
+    let vdp = VanDerPol::new(0.7, 2.0).unwrap();
+    assert_eq!(json_round_trip(&vdp), vdp);
+    let ray = Rayleigh::new(1.5, 0.5).unwrap();
+    assert_eq!(json_round_trip(&ray), ray);
+    let params = OscillatorParams::new(0.3, 4.0).unwrap();
+    assert_eq!(json_round_trip(&params), params);
+    let simplest = SimplestWalker::new(0.009)
+        .unwrap()
+        .with_ground_drop(0.01)
+        .unwrap();
+    assert_eq!(json_round_trip(&simplest), simplest);
+    let compass = CompassWalker::report_d5_1(0.0).unwrap();
+    assert_eq!(json_round_trip(&compass), compass);
+    let lti = PassiveLti::damped_resonator(0.4).unwrap();
+    assert_eq!(json_round_trip(&lti), lti);
+
+    let mut v = serde_json::to_value(vdp).unwrap();
+    v["p"]["mu"] = (-1.0).into();
+    assert!(rejection::<VanDerPol>(&v).contains("mu"));
+    let mut v = serde_json::to_value(params).unwrap();
+    v["k"] = 0.0.into();
+    assert!(rejection::<OscillatorParams>(&v).contains("k"));
+    let mut v = serde_json::to_value(ray).unwrap();
+    v["p"]["k"] = (-2.0).into();
+    assert!(rejection::<Rayleigh>(&v).contains("k"));
+    let mut v = serde_json::to_value(simplest).unwrap();
+    v["gamma"] = 2.0.into();
+    // The slope is named by its physical meaning, `slope_rad`, in the error.
+    assert!(rejection::<SimplestWalker>(&v).contains("slope_rad"));
+    let mut v = serde_json::to_value(&lti).unwrap();
+    v["b"] = serde_json::to_value(nalgebra::DVector::from_vec(vec![1.0, 0.0, 0.0])).unwrap();
+    // `PassiveLti::new` panics on mismatched sizes; deserialisation checks them first.
+    assert!(rejection::<PassiveLti>(&v).contains("length of b"));
 }
