@@ -248,13 +248,42 @@ pub enum PolygonLocation {
 /// # Ok::<(), screw_zmp::Error>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "SupportPolygonRepr")
+)]
 pub struct SupportPolygon {
     plane: GroundPlane,
     basis: (Vector3<f64>, Vector3<f64>),
     /// Hull vertices in plane coordinates (e₁, e₂) about Q, counter-clockwise about n.
     hull: Vec<[f64; 2]>,
     edge_tolerance: f64,
+}
+
+/// The serialised fields of a [`SupportPolygon`], checked by its constructor on deserialisation.
+/// The hull vertices are mapped back to points on the plane and the hull is recomputed (equal
+/// to round-off); the tangent `basis` is derived from the plane (the serialised one is ignored).
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct SupportPolygonRepr {
+    plane: GroundPlane,
+    hull: Vec<[f64; 2]>,
+    edge_tolerance: f64,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<SupportPolygonRepr> for SupportPolygon {
+    type Error = Error;
+    fn try_from(r: SupportPolygonRepr) -> Result<Self> {
+        let (e1, e2) = r.plane.tangent_basis();
+        let points: Vec<Point3<f64>> = r
+            .hull
+            .iter()
+            .map(|uv| r.plane.point() + e1 * uv[0] + e2 * uv[1])
+            .collect();
+        Self::new(&points, r.plane, r.edge_tolerance)
+    }
 }
 
 impl SupportPolygon {

@@ -115,3 +115,35 @@ fn results_holding_validated_types_round_trip() {
     let construction = ZmpConstruction::new(&w, &plane, &ZmpOptions::default()).unwrap();
     assert_eq!(json_round_trip(&construction), construction);
 }
+
+/// Vertex positions agree to round-off of the re-projection (metres on a 0.1 m polygon).
+const HULL_ROUND_TRIP_TOL: f64 = 1e-15;
+
+#[test]
+fn support_polygon_deserialises_through_its_constructor() {
+    use screw_zmp::SupportPolygon;
+    let tilt = 10f64.to_radians();
+    let normal = UnitAxis::new(Vector3::new(tilt.sin(), 0.0, tilt.cos())).unwrap();
+    let plane = GroundPlane::new(Point3::new(0.0, 0.0, 0.05), normal).unwrap();
+    let feet = [
+        Point3::new(0.0, 0.0, 0.05),
+        Point3::new(0.1, 0.0, 0.05 - 0.1 * tilt.tan()),
+        Point3::new(0.1, 0.08, 0.05 - 0.1 * tilt.tan()),
+        Point3::new(0.0, 0.08, 0.05),
+        Point3::new(0.05, 0.04, 0.05 - 0.05 * tilt.tan()),
+    ];
+    let poly = SupportPolygon::new(&feet, plane, 1e-9).unwrap();
+    let back = json_round_trip(&poly);
+    let (a, b) = (poly.vertices(), back.vertices());
+    assert_eq!(a.len(), b.len());
+    for (p, q) in a.iter().zip(&b) {
+        assert!((p - q).norm() <= HULL_ROUND_TRIP_TOL, "{p} vs {q}");
+    }
+
+    let mut v = serde_json::to_value(&poly).unwrap();
+    v["edge_tolerance"] = (-1.0).into();
+    assert!(rejection::<SupportPolygon>(&v).contains("edge_tolerance"));
+    let mut v = serde_json::to_value(&poly).unwrap();
+    v["hull"] = serde_json::json!([]);
+    assert!(rejection::<SupportPolygon>(&v).contains("support points"));
+}
