@@ -1,7 +1,7 @@
 //! `cargo xtask`: the reproduction of the report and repository checks.
 //!
 //! ```text
-//! cargo xtask reproduce [--chapter N]... [--quick] [--out DIR] [--check]
+//! cargo xtask reproduce [--chapter N]... [--experiment ID]... [--quick] [--out DIR] [--check]
 //!                       [--gait-data DIR] [--update-docs]
 //! cargo xtask tidy
 //! ```
@@ -16,8 +16,9 @@ use xtask::harness::report::Counts;
 use xtask::harness::{Ctx, HarnessError, Result, io, is_ci, run};
 
 const USAGE: &str = "usage:
-  cargo xtask reproduce [--chapter N]... [--quick] [--out DIR] [--check] [--gait-data DIR] [--update-docs]
-      runs every experiment of the report (or those of the chosen chapters) and writes
+  cargo xtask reproduce [--chapter N]... [--experiment ID]... [--quick] [--out DIR] [--check] [--gait-data DIR] [--update-docs]
+      runs every experiment of the report (or those of the chosen chapters / experiment ids,
+      e.g. --experiment ch2.compliant_basin) and writes
       claims.json, REPORT.md, index.html and chN/ (SVG figures, CSV data) into DIR
       (default target/reproduce). --quick: reduced grids (about a minute).
       --check: fail if docs/reproduction.md differs from this run's REPORT.md.
@@ -32,6 +33,7 @@ const USAGE: &str = "usage:
 #[derive(Debug, Default)]
 struct Args {
     chapters: Vec<u32>,
+    experiments: Vec<String>,
     quick: bool,
     out: Option<PathBuf>,
     check: bool,
@@ -59,6 +61,7 @@ fn parse(mut it: impl Iterator<Item = String>) -> Result<Args> {
                 }
                 a.chapters.push(n);
             }
+            "--experiment" => a.experiments.push(value("--experiment")?),
             "--quick" => a.quick = true,
             "--check" => a.check = true,
             "--update-docs" => a.update_docs = true,
@@ -82,7 +85,20 @@ fn reproduce(args: Args) -> Result<()> {
         ci: is_ci(),
         show_progress: std::io::stderr().is_terminal(),
     };
-    let experiments = chapters::select(&args.chapters);
+    let mut experiments = chapters::select(&args.chapters);
+    if !args.experiments.is_empty() {
+        if let Some(unknown) = args
+            .experiments
+            .iter()
+            .find(|id| !experiments.iter().any(|e| e.id == id.as_str()))
+        {
+            return Err(HarnessError::Usage(format!(
+                "--experiment {unknown}: no such experiment (in the chosen chapters); ids are \
+                 listed in docs/reproduction.md"
+            )));
+        }
+        experiments.retain(|e| args.experiments.iter().any(|id| id == e.id));
+    }
     let out = args.out.unwrap_or_else(|| root.join("target/reproduce"));
     let t0 = Instant::now();
     eprintln!(
@@ -102,14 +118,26 @@ fn reproduce(args: Args) -> Result<()> {
         counts.skipped,
         t0.elapsed().as_secs_f64()
     );
+    // Wall time per experiment, slowest first (stderr only: output files stay reproducible).
+    let mut times: Vec<(&str, f64)> = outputs
+        .iter()
+        .map(|o| (o.id.as_str(), o.wall_seconds))
+        .collect();
+    times.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let shown: Vec<String> = times
+        .iter()
+        .take(8)
+        .map(|(id, t)| format!("{id} {t:.1} s"))
+        .collect();
+    eprintln!("slowest: {}", shown.join(", "));
     eprintln!("wrote {}", out.join("index.html").display());
     let report = xtask::harness::report::report_md(ctx.quick, &outputs);
     let docs = root.join("docs/reproduction.md");
-    let whole_run = args.chapters.is_empty();
+    let whole_run = args.chapters.is_empty() && args.experiments.is_empty();
     if args.update_docs {
         if !whole_run {
             return Err(HarnessError::Usage(
-                "--update-docs needs a run of all chapters".into(),
+                "--update-docs needs a run of all experiments".into(),
             ));
         }
         io::write_atomic(&docs, report.as_bytes())?;
@@ -118,7 +146,7 @@ fn reproduce(args: Args) -> Result<()> {
     if args.check {
         if !whole_run {
             return Err(HarnessError::Usage(
-                "--check needs a run of all chapters".into(),
+                "--check needs a run of all experiments".into(),
             ));
         }
         let committed = std::fs::read_to_string(&docs).map_err(|source| HarnessError::Io {

@@ -26,6 +26,9 @@ pub struct ExperimentOutput {
     pub title: String,
     /// What it produced.
     pub part: ChapterPart,
+    /// Wall time of the experiment (s). Printed by `cargo xtask reproduce` to stderr, never
+    /// written to an output file (the outputs must be bitwise reproducible).
+    pub wall_seconds: f64,
 }
 
 /// Counts of verdicts.
@@ -449,6 +452,7 @@ mod tests {
             "<?xml version=\"1.0\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\"></svg>".into(),
         ));
         vec![ExperimentOutput {
+            wall_seconds: 0.0,
             id: "ch9.x".into(),
             chapter: 9,
             title: "t".into(),

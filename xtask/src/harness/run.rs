@@ -17,8 +17,10 @@ pub fn run(ctx: &Ctx, experiments: &[Experiment]) -> Result<Vec<ExperimentOutput
     let results: Vec<Result<ExperimentOutput>> = experiments
         .par_iter()
         .map(|e| {
+            let t0 = std::time::Instant::now();
             let part = (e.run)(ctx)?;
             Ok(ExperimentOutput {
+                wall_seconds: t0.elapsed().as_secs_f64(),
                 id: e.id.to_string(),
                 chapter: e.chapter,
                 title: e.title.to_string(),
