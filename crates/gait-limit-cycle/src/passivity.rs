@@ -79,26 +79,8 @@ struct PassiveLtiRepr {
 #[cfg(feature = "serde")]
 impl TryFrom<PassiveLtiRepr> for PassiveLti {
     type Error = Error;
-    /// The sizes are checked first: [`PassiveLti::new`] panics when they disagree, JSON must
-    /// give [`Error::InvalidCount`] instead.
+    /// Through [`PassiveLti::new`], which also checks the sizes ([`Error::InvalidCount`]).
     fn try_from(r: PassiveLtiRepr) -> Result<Self> {
-        let n = r.a.nrows();
-        for (name, count) in [
-            ("columns of a", r.a.ncols()),
-            ("length of b", r.b.len()),
-            ("length of c", r.c.len()),
-            ("rows of p", r.p.nrows()),
-            ("columns of p", r.p.ncols()),
-        ] {
-            if count != n {
-                return Err(Error::InvalidCount {
-                    name,
-                    count,
-                    min: n,
-                    max: n,
-                });
-            }
-        }
         Self::new(r.a, r.b, r.c, r.p)
     }
 }
@@ -113,14 +95,26 @@ impl PassiveLti {
     /// passed every `defect > tolerance` comparison: such systems were accepted as passive);
     /// [`Error::NotPassive`] if `P` is not symmetric positive definite, `AᵀP + PA` has an
     /// eigenvalue > `KYP_TOL·scale`, or `PB ≠ C`; [`Error::NoConvergence`] if a symmetric
-    /// eigenvalue iteration exceeds its bound.
-    ///
-    /// # Panics
-    /// If the dimensions of `a` (n × n), `b`, `c` (n), `p` (n × n) disagree.
-    #[track_caller]
+    /// eigenvalue iteration exceeds its bound; [`Error::InvalidCount`] (with `min = max = n`)
+    /// if the dimensions of `a` (n × n), `b`, `c` (n) and `p` (n × n) disagree.
     pub fn new(a: DMatrix<f64>, b: DVector<f64>, c: DVector<f64>, p: DMatrix<f64>) -> Result<Self> {
         let n = a.nrows();
-        assert!(a.is_square() && p.shape() == (n, n) && b.len() == n && c.len() == n);
+        for (name, count) in [
+            ("columns of A", a.ncols()),
+            ("length of b", b.len()),
+            ("length of c", c.len()),
+            ("rows of P", p.nrows()),
+            ("columns of P", p.ncols()),
+        ] {
+            if count != n {
+                return Err(Error::InvalidCount {
+                    name,
+                    count,
+                    min: n,
+                    max: n,
+                });
+            }
+        }
         if n == 0 {
             return Err(Error::InvalidCount {
                 name: "state dimension",

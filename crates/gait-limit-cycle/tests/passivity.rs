@@ -106,6 +106,22 @@ fn non_passive_systems_are_rejected() {
     );
     assert!(r.is_err());
     assert!(PassiveLti::damped_resonator(0.0).is_err());
+    // mismatched dimensions are a typed error, not a panic
+    let r = PassiveLti::new(
+        DMatrix::from_element(2, 2, -1.0),
+        DVector::from_element(1, 1.0),
+        DVector::from_element(2, 1.0),
+        DMatrix::identity(2, 2),
+    );
+    assert!(matches!(
+        r,
+        Err(gait_limit_cycle::Error::InvalidCount {
+            name: "length of b",
+            count: 1,
+            min: 2,
+            max: 2
+        })
+    ));
     assert!(LurieOscillator::van_der_pol_type(0.5, -1.0).is_err());
     assert!(Adaptation::new(0.0, 1.0).is_err());
 }
