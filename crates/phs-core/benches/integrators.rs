@@ -1,6 +1,7 @@
 //! Integrator benchmarks: one step and a full solve of the Van der Pol oscillator, non-stiff
 //! (μ = 1, t ∈ [0, 20] s) and stiff (μ = 1000, the Test Set's t ∈ [0, 2000] s), DOPRI5 and
-//! Radau5 side by side at rtol = atol = 1e-6; plus one discrete-gradient step of a pendulum.
+//! Radau5 side by side at rtol = atol = 1e-6 (the shared `test_models::VanDerPol`, analytic
+//! Jacobian); plus one discrete-gradient step of a pendulum.
 //! Sized for 2 cores: 10 samples, short warm-up and measurement times.
 
 use std::hint::black_box;
@@ -8,33 +9,12 @@ use std::time::Duration;
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use nalgebra::{DMatrix, DVector};
+use phs_core::ode::test_models::VanDerPol;
 use phs_core::ode::{
-    DiscreteGradient, DiscreteGradientOptions, Dopri5, Method, NoEvents, OdeSystem, Radau5, Record,
+    DiscreteGradient, DiscreteGradientOptions, Dopri5, Method, NoEvents, Radau5, Record,
     SolverOptions, Stepper, solve,
 };
 use phs_core::{Dissipation, PortHamiltonian, SkewSymmetric};
-
-/// Van der Pol y'' − μ (1 − y²) y' + y = 0, x = (y, y'), with its analytic Jacobian.
-struct VanDerPol {
-    mu: f64,
-}
-impl OdeSystem for VanDerPol {
-    fn dim(&self) -> usize {
-        2
-    }
-    fn rhs(&self, _t: f64, x: &[f64], dxdt: &mut [f64]) {
-        dxdt[0] = x[1];
-        dxdt[1] = self.mu * (1.0 - x[0] * x[0]) * x[1] - x[0];
-    }
-    fn jacobian(&self, _t: f64, x: &[f64], jac: &mut DMatrix<f64>) {
-        jac.copy_from_slice(&[
-            0.0,
-            -2.0 * self.mu * x[0] * x[1] - 1.0,
-            1.0,
-            self.mu * (1.0 - x[0] * x[0]),
-        ]);
-    }
-}
 
 /// Pendulum H = p²/2 + (1 − cos q), lossless.
 struct Pendulum;

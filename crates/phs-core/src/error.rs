@@ -112,11 +112,26 @@ pub enum Error {
         /// Time reached (s).
         t: f64,
     },
-    /// The right-hand side produced a non-finite value.
-    #[error("right-hand side is not finite at t = {t}")]
+    /// A model evaluation produced a non-finite value at an accepted point (or after
+    /// [`MAX_NONFINITE_RETRIES`](crate::ode::MAX_NONFINITE_RETRIES) step reductions).
+    #[error("{what} is not finite at t = {t} (component {index})")]
     NonFiniteState {
+        /// What was evaluated: `"right-hand side"`, `"Jacobian"` (index = row · n + column),
+        /// `"trial stage"` (after the step-reduction retries), `"event function"`, or an
+        /// energy of a ledger.
+        what: &'static str,
+        /// Index of the first non-finite component.
+        index: usize,
         /// Time at which it happened (s).
         t: f64,
+    },
+    /// A method needs an option that was not set.
+    #[error("`{method}` needs the option `{name}`")]
+    MissingOption {
+        /// The option (a field of the options struct).
+        name: &'static str,
+        /// The method that needs it.
+        method: &'static str,
     },
     /// A linear system in the solver is singular.
     #[error("singular iteration matrix at t = {t}")]

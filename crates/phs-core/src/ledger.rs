@@ -26,8 +26,9 @@ pub const LEDGER_MAX_STEPS: usize = 10_000_000;
 ///                          Dissipation::zeros(1), DMatrix::identity(1, 1)).unwrap();
 /// let driven = DrivenPhs::new(sys, |t: f64| DVector::from_vec(vec![2.0 * t]));
 /// let mut dx = [0.0];
-/// driven.rhs(1.5, &[0.0], &mut dx);
+/// driven.rhs(1.5, &[0.0], &mut dx, &mut ())?;
 /// assert_eq!(dx[0], 3.0);
+/// # Ok::<(), phs_core::Error>(())
 /// ```
 #[derive(Debug, Clone)]
 pub struct DrivenPhs<P, U> {
@@ -52,14 +53,29 @@ impl<P: PortHamiltonian, U: Fn(f64) -> DVector<f64>> DrivenPhs<P, U> {
     }
 }
 
+impl<P: PortHamiltonian, U: Fn(f64) -> DVector<f64>> DrivenPhs<P, U> {
+    /// The input at `t`, checked against the input dimension.
+    fn checked_input(&self, t: f64) -> Result<DVector<f64>> {
+        let u = (self.input)(t);
+        crate::ode::check_len("input u(t)", u.len(), self.sys.input_dim())?;
+        Ok(u)
+    }
+}
+
 impl<P: PortHamiltonian, U: Fn(f64) -> DVector<f64>> OdeSystem for DrivenPhs<P, U> {
+    type Workspace = ();
+    type Error = Error;
     fn dim(&self) -> usize {
         self.sys.state_dim()
     }
-    fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]) {
+    fn workspace(&self) {}
+    /// # Errors
+    /// [`Error::DimensionMismatch`] if `input(t)` does not have `input_dim()` entries.
+    fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64], _ws: &mut ()) -> Result<()> {
         let x = DVector::from_column_slice(x);
-        let f = self.sys.dynamics(&x, &(self.input)(t));
+        let f = self.sys.dynamics(&x, &self.checked_input(t)?);
         dxdt.copy_from_slice(f.as_slice());
+        Ok(())
     }
 }
 
@@ -69,15 +85,18 @@ struct LedgerOde<'a, P, U> {
 }
 
 impl<P: PortHamiltonian, U: Fn(f64) -> DVector<f64>> OdeSystem for LedgerOde<'_, P, U> {
+    type Workspace = ();
+    type Error = Error;
     fn dim(&self) -> usize {
         let s = &self.driven.sys;
         s.state_dim() + s.input_dim() + 1
     }
-    fn rhs(&self, t: f64, z: &[f64], dzdt: &mut [f64]) {
+    fn workspace(&self) {}
+    fn rhs(&self, t: f64, z: &[f64], dzdt: &mut [f64], _ws: &mut ()) -> Result<()> {
         let s = &self.driven.sys;
         let (n, m) = (s.state_dim(), s.input_dim());
         let x = DVector::from_column_slice(&z[..n]);
-        let u = (self.driven.input)(t);
+        let u = self.driven.checked_input(t)?;
         let grad = s.gradient(&x);
         let jr = s.structure(&x).into_inner() - s.dissipation(&x).as_matrix();
         let g = s.input_map(&x);
@@ -88,6 +107,7 @@ impl<P: PortHamiltonian, U: Fn(f64) -> DVector<f64>> OdeSystem for LedgerOde<'_,
             dzdt[n + i] = y[i] * u[i];
         }
         dzdt[n + m] = grad.dot(&(s.dissipation(&x).as_matrix() * &grad));
+        Ok(())
     }
 }
 
@@ -191,7 +211,12 @@ impl EnergyLedger {
         let supplied: f64 = per_port.iter().sum();
         let residual = stored - self.initial - supplied + dissipated;
         if !residual.is_finite() {
-            return Err(Error::NonFiniteState { t });
+            let energies = [stored, supplied, dissipated];
+            return Err(Error::NonFiniteState {
+                what: "ledger energy (stored, supplied, dissipated)",
+                index: energies.iter().position(|e| !e.is_finite()).unwrap_or(0),
+                t,
+            });
         }
         self.rows.push(LedgerRow {
             t,

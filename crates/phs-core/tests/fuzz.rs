@@ -374,12 +374,12 @@ proptest! {
         let sys = FnSystem::new(1, move |_t: f64, x: &[f64], dx: &mut [f64]| dx[0] = lambda * x[0]);
         let opts = SolverOptions { max_steps: MAX_STEPS, ..SolverOptions::default() };
         let mut jac = DMatrix::zeros(1, 1);
-        finite_difference_jacobian(&sys, 0.0, &[x_reset], &mut jac);
+        finite_difference_jacobian(&sys, 0.0, &[x_reset], &mut jac, &mut ()).unwrap();
         // Finite whenever f stays finite at x and at the perturbed point (|λ x| with margin).
         if (2.0 * lambda.abs() * (x_reset.abs() + 1.0)).is_finite() {
             prop_assert!(jac[(0, 0)].is_finite());
         }
-        let mut stepper: Box<dyn Stepper> = if radau {
+        let mut stepper: Box<dyn Stepper<Error = phs_core::Error>> = if radau {
             match Radau5::new(&sys, NoEvents, 0.0, &[1.0], 1.0, &opts) { Ok(s) => Box::new(s), Err(_) => return Ok(()) }
         } else {
             match Dopri5::new(&sys, NoEvents, 0.0, &[1.0], 1.0, &opts) { Ok(s) => Box::new(s), Err(_) => return Ok(()) }
@@ -506,9 +506,9 @@ fn huge_structure_matrices_stay_finite() {
 #[test]
 fn jacobian_of_a_trait_object() {
     let sys = FnSystem::new(1, |_t: f64, x: &[f64], dx: &mut [f64]| dx[0] = 3.0 * x[0]);
-    let dynsys: &dyn OdeSystem = &sys;
+    let dynsys: &dyn OdeSystem<Workspace = (), Error = phs_core::Error> = &sys;
     let mut jac = DMatrix::zeros(1, 1);
-    finite_difference_jacobian(dynsys, 0.0, &[2.0], &mut jac);
+    finite_difference_jacobian(dynsys, 0.0, &[2.0], &mut jac, &mut ()).unwrap();
     // Forward difference of a linear function: exact up to the rounding of the step (√ε).
     const FD_TOL: f64 = 1e-6;
     assert!((jac[(0, 0)] - 3.0).abs() < FD_TOL);

@@ -61,7 +61,7 @@ const CASES: [Case; 2] = [
 ];
 
 /// A stepper of `method` as a trait object.
-fn stepper<'a, S: OdeSystem + 'a, E: EventFunctions + 'a>(
+fn stepper<'a, S: OdeSystem<Error = Error> + 'a, E: EventFunctions + 'a>(
     method: Method,
     sys: S,
     events: E,
@@ -69,7 +69,7 @@ fn stepper<'a, S: OdeSystem + 'a, E: EventFunctions + 'a>(
     x0: &[f64],
     t_end: f64,
     opts: &SolverOptions,
-) -> Box<dyn Stepper + 'a> {
+) -> Box<dyn Stepper<Error = Error> + 'a> {
     match method {
         Method::Dopri5 => Box::new(Dopri5::new(sys, events, t0, x0, t_end, opts).unwrap()),
         Method::Radau5 => Box::new(Radau5::new(sys, events, t0, x0, t_end, opts).unwrap()),
@@ -83,17 +83,22 @@ struct Oscillator {
 }
 type State2 = SVector<f64, 2>;
 impl OdeSystem for Oscillator {
+    type Workspace = ();
+    type Error = Error;
     fn dim(&self) -> usize {
         2
     }
-    fn rhs(&self, _t: f64, x: &[f64], dxdt: &mut [f64]) {
+    fn workspace(&self) {}
+    fn rhs(&self, _t: f64, x: &[f64], dxdt: &mut [f64], _ws: &mut ()) -> Result<(), Error> {
         let x = State2::from_column_slice(x);
         let f = State2::new(x[1], -self.omega * self.omega * x[0]);
         dxdt.copy_from_slice(f.as_slice());
+        Ok(())
     }
-    fn jacobian(&self, _t: f64, _x: &[f64], jac: &mut DMatrix<f64>) {
+    fn jacobian(&self, _t: f64, _x: &[f64], jac: &mut DMatrix<f64>, _ws: &mut ()) -> Result<(), Error> {
         // column-major [[0, 1], [−ω², 0]]
         jac.copy_from_slice(&[0.0, -self.omega * self.omega, 1.0, 0.0]);
+        Ok(())
     }
 }
 
@@ -280,7 +285,7 @@ fn blow_up_and_budget_are_typed_errors() {
             ),
             "{r:?}"
         );
-        if let Err(Error::StepSizeUnderflow { t, .. } | Error::NonFiniteState { t }) = r {
+        if let Err(Error::StepSizeUnderflow { t, .. } | Error::NonFiniteState { t, .. }) = r {
             assert!(
                 (t - 1.0).abs() < BLOW_UP_TIME_TOL,
                 "{:?} stopped at {t}",
@@ -289,7 +294,11 @@ fn blow_up_and_budget_are_typed_errors() {
         }
         assert!(matches!(
             solve(case.method, &nan, 0.0, &[1.0], 1.0, &NoEvents, &opts),
-            Err(Error::NonFiniteState { t: 0.0 })
+            Err(Error::NonFiniteState {
+                what: "right-hand side",
+                index: 0,
+                t: 0.0
+            })
         ));
         assert!(matches!(
             solve(

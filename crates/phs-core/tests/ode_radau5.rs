@@ -5,6 +5,7 @@
 
 use approx::assert_abs_diff_eq;
 use nalgebra::DMatrix;
+use phs_core::ode::test_models::{VanDerPol, WithFdJacobian};
 use phs_core::ode::{
     Dopri5, Method, NoEvents, OdeSystem, Record, SolverOptions, StepOutcome, Stepper, solve,
 };
@@ -23,34 +24,10 @@ const RELAXATION_TOL: f64 = 1e-8;
 /// The end state x = 2 on the slow manifold after large steps: ~atol + rtol·2.
 const RELAXATION_END_TOL: f64 = 1e-9;
 
-/// Van der Pol y'' − μ (1 − y²) y' + y = 0 in the unscaled form of the Test Set for IVP
-/// solvers (Mazzia & Magherini, problem VDPOL): x = (y, y'), x(0) = (2, 0), t ∈ [0, 2000] s.
-struct VanDerPol {
-    mu: f64,
-    analytic_jacobian: bool,
-}
-impl OdeSystem for VanDerPol {
-    fn dim(&self) -> usize {
-        2
-    }
-    fn rhs(&self, _t: f64, x: &[f64], dxdt: &mut [f64]) {
-        dxdt[0] = x[1];
-        dxdt[1] = self.mu * (1.0 - x[0] * x[0]) * x[1] - x[0];
-    }
-    fn jacobian(&self, t: f64, x: &[f64], jac: &mut DMatrix<f64>) {
-        if self.analytic_jacobian {
-            // column-major: ∂f/∂y, then ∂f/∂y'
-            jac.copy_from_slice(&[
-                0.0,
-                -2.0 * self.mu * x[0] * x[1] - 1.0,
-                1.0,
-                self.mu * (1.0 - x[0] * x[0]),
-            ]);
-        } else {
-            phs_core::ode::finite_difference_jacobian(self, t, x, jac);
-        }
-    }
-}
+// Van der Pol y'' − μ (1 − y²) y' + y = 0 in the unscaled form of the Test Set for IVP
+// solvers (Mazzia & Magherini, problem VDPOL): x = (y, y'), x(0) = (2, 0), t ∈ [0, 2000] s;
+// the shared model `test_models::VanDerPol` (analytic Jacobian) and the same with a
+// finite-difference Jacobian.
 
 /// Test Set for IVP Solvers (Univ. Bari, release 2.4, problem VDPOL, μ = 1000): reference
 /// solution at t = 2000.
@@ -61,20 +38,14 @@ fn van_der_pol_mu_1000_matches_test_set_reference() {
     let opts = SolverOptions::new(1e-10, 1e-10)
         .unwrap()
         .with_record(Record::Nothing);
+    let sys = VanDerPol { mu: 1000.0 };
     for analytic_jacobian in [true, false] {
-        let sys = VanDerPol {
-            mu: 1000.0,
-            analytic_jacobian,
-        };
-        let sol = solve(
-            Method::Radau5,
-            &sys,
-            0.0,
-            &[2.0, 0.0],
-            2000.0,
-            &NoEvents,
-            &opts,
-        )
+        let sol = if analytic_jacobian {
+            solve(Method::Radau5, &sys, 0.0, &[2.0, 0.0], 2000.0, &NoEvents, &opts)
+        } else {
+            let fd = WithFdJacobian(sys);
+            solve(Method::Radau5, &fd, 0.0, &[2.0, 0.0], 2000.0, &NoEvents, &opts)
+        }
         .unwrap();
         let x = sol.last_state();
         for i in 0..2 {
@@ -96,10 +67,7 @@ fn van_der_pol_mu_1000_matches_test_set_reference() {
 #[test]
 fn dopri5_is_stability_limited_on_the_stiff_van_der_pol() {
     // Same problem, short horizon: the explicit method needs orders of magnitude more steps.
-    let sys = VanDerPol {
-        mu: 1000.0,
-        analytic_jacobian: true,
-    };
+    let sys = VanDerPol { mu: 1000.0 };
     let opts = SolverOptions::new(1e-6, 1e-6)
         .unwrap()
         .with_record(Record::Nothing);

@@ -370,8 +370,12 @@ impl<P: PortHamiltonian> DiscreteGradient<P> {
             y.copy_from(&self.x);
         }
         let mut f = self.residual(&y, u);
-        if non_finite(&f) {
-            return Err(Error::NonFiniteState { t: self.t });
+        if let Some(index) = f.iter().position(|c| !c.is_finite()) {
+            return Err(Error::NonFiniteState {
+                what: "discrete-gradient residual",
+                index,
+                t: self.t,
+            });
         }
         let mut jac = DMatrix::zeros(n, n);
         let mut lu = None;
@@ -397,7 +401,12 @@ impl<P: PortHamiltonian> DiscreteGradient<P> {
             let dn = delta.amax();
             let scale = 1.0_f64.max(y.amax());
             if !dn.is_finite() || non_finite(&y) {
-                return Err(Error::NonFiniteState { t: self.t });
+                let index = delta.iter().chain(y.iter()).position(|c| !c.is_finite());
+                return Err(Error::NonFiniteState {
+                    what: "Newton iterate",
+                    index: index.unwrap_or(0) % n.max(1),
+                    t: self.t,
+                });
             }
             f = self.residual(&y, u);
             if dn <= 16.0 * f64::EPSILON * scale || (dn <= 1e-10 * scale && dn >= 0.5 * prev_norm) {
@@ -434,8 +443,13 @@ impl<P: PortHamiltonian> DiscreteGradient<P> {
         };
         // A converged but overflowing energy (H(x⁺) = ∞ for a huge state) must not hand a
         // NaN residual to the caller.
-        if !(step.stored.is_finite() && step.supplied.is_finite() && step.dissipated.is_finite()) {
-            return Err(Error::NonFiniteState { t: self.t });
+        let energies = [step.stored, step.supplied, step.dissipated];
+        if let Some(index) = energies.iter().position(|e| !e.is_finite()) {
+            return Err(Error::NonFiniteState {
+                what: "step energy (stored, supplied, dissipated)",
+                index,
+                t: self.t,
+            });
         }
         self.x = y;
         self.steps += 1;

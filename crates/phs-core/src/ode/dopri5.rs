@@ -3,10 +3,10 @@
 use super::events::EventTracker;
 use super::{
     EventFunctions, EventHit, MAX_NONFINITE_RETRIES, NoEvents, OdeSystem, SolverOptions,
-    SolverStats, StepOutcome, Stepper, Tolerances, assert_in_last_step, begin_attempt, check_start,
-    checked_t_end, error_norm, initial_step,
+    SolverStats, StepOutcome, Stepper, assert_in_last_step, begin_attempt, check_finite_state,
+    check_len, check_start, checked_t_end, error_norm, initial_step,
 };
-use crate::{Error, Result};
+use crate::Error;
 
 // Butcher tableau (Dormand & Prince 1980; Hairer, Nørsett & Wanner 1993, Table II.5.2).
 const C2: f64 = 1.0 / 5.0;
@@ -78,11 +78,13 @@ const EXPO1: f64 = 0.2 - BETA * 0.75;
 /// approx::assert_relative_eq!(s.x()[0], (-2.0f64).exp(), max_relative = 1e-9);
 /// # Ok::<(), phs_core::Error>(())
 /// ```
-#[derive(Debug)]
-pub struct Dopri5<S, E = NoEvents> {
+pub struct Dopri5<S: OdeSystem, E = NoEvents> {
     sys: S,
+    ws: S::Workspace,
     tracker: EventTracker<E>,
-    tol: Tolerances,
+    rtol: f64,
+    /// Absolute tolerance per component.
+    atol: Vec<f64>,
     h_max: f64,
     h_initial: Option<f64>,
     max_steps: usize,
@@ -107,17 +109,27 @@ pub struct Dopri5<S, E = NoEvents> {
     stats: SolverStats,
 }
 
+impl<S: OdeSystem, E> std::fmt::Debug for Dopri5<S, E> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Dopri5")
+            .field("t", &self.t)
+            .field("t_end", &self.t_end)
+            .field("x", &self.x)
+            .field("h", &self.h)
+            .field("stats", &self.stats)
+            .finish_non_exhaustive()
+    }
+}
+
 impl<S: OdeSystem, E: EventFunctions> Dopri5<S, E> {
-    /// Create a stepper at `(t0, x0)` integrating towards `t_end > t0` (s).
+    /// Create a stepper at `(t0, x0)` integrating towards `t_end > t0` (s), with a fresh
+    /// workspace of the model ([`OdeSystem::workspace`]).
     ///
     /// # Errors
-    /// Invalid options ([`SolverOptions::validate`]); [`Error::NonFinite`] for non-finite
-    /// `t0`, `t_end` or `x0`; [`Error::NonPositive`] if `t_end ≤ t0`;
-    /// [`Error::NonFiniteState`] if `f(t0, x0)` is not finite.
-    ///
-    /// # Panics
-    /// If `x0.len() != sys.dim()`.
-    #[track_caller]
+    /// Invalid options ([`SolverOptions::validate`]); [`Error::DimensionMismatch`] if
+    /// `x0.len() != sys.dim()` or the `atol_vector` length differs; [`Error::NonFinite`] for
+    /// non-finite `t0`, `t_end` or `x0`; [`Error::NonPositive`] if `t_end ≤ t0`;
+    /// [`Error::NonFiniteState`] if `f(t0, x0)` is not finite; the model's errors.
     pub fn new(
         sys: S,
         events: E,
@@ -125,16 +137,37 @@ impl<S: OdeSystem, E: EventFunctions> Dopri5<S, E> {
         x0: &[f64],
         t_end: f64,
         opts: &SolverOptions,
-    ) -> Result<Self> {
+    ) -> Result<Self, S::Error> {
+        let ws = sys.workspace();
+        Self::with_workspace(sys, ws, events, t0, x0, t_end, opts)
+    }
+
+    /// As [`Dopri5::new`] with a caller-provided workspace (e.g. one recovered with
+    /// [`Dopri5::into_workspace`] from an earlier solve).
+    ///
+    /// # Errors
+    /// As [`Dopri5::new`].
+    pub fn with_workspace(
+        sys: S,
+        ws: S::Workspace,
+        events: E,
+        t0: f64,
+        x0: &[f64],
+        t_end: f64,
+        opts: &SolverOptions,
+    ) -> Result<Self, S::Error> {
         let n = sys.dim();
-        assert_eq!(x0.len(), n, "x0 length must equal the system dimension");
+        check_len("x0", x0.len(), n)?;
         opts.validate()?;
         check_start(t0, x0, t_end)?;
+        let atol = opts.atol_components(n)?;
         let z = || vec![0.0; n];
         let mut s = Self {
             sys,
+            ws,
             tracker: EventTracker::new(events, n),
-            tol: opts.tolerances,
+            rtol: opts.tolerances.rtol,
+            atol,
             h_max: opts.h_max,
             h_initial: opts.h_initial,
             max_steps: opts.max_steps,
@@ -175,8 +208,13 @@ impl<S: OdeSystem, E: EventFunctions> Dopri5<S, E> {
         self.tracker.events()
     }
 
+    /// The model's workspace, for reuse by another solve.
+    pub fn into_workspace(self) -> S::Workspace {
+        self.ws
+    }
+
     /// Re-initialise history at the current (t, x).
-    fn restart(&mut self) -> Result<()> {
+    fn restart(&mut self) -> Result<(), S::Error> {
         self.finished = false;
         self.t_prev = self.t;
         self.t_dense = self.t;
@@ -191,74 +229,74 @@ impl<S: OdeSystem, E: EventFunctions> Dopri5<S, E> {
             Some(h) => h,
             None => {
                 let [k0, k1, k2, ..] = &mut self.k;
-                let h = initial_step(
+                self.stats.rhs_evals += 1;
+                initial_step(
                     &self.sys,
+                    &mut self.ws,
                     self.t,
                     &self.x,
                     k0,
                     5,
                     self.h_max.min(self.t_end - self.t),
-                    &self.tol,
+                    (self.rtol, &self.atol),
                     k1,
                     k2,
-                );
-                self.stats.rhs_evals += 1;
-                h
+                )?
             }
         };
-        self.tracker.init(self.t, &self.x, &mut self.stats)
+        Ok(self.tracker.init(self.t, &self.x, &mut self.stats)?)
     }
 
-    fn eval_fsal(&mut self) -> Result<()> {
-        self.sys.rhs(self.t, &self.x, &mut self.k[0]);
+    fn eval_fsal(&mut self) -> Result<(), S::Error> {
         self.stats.rhs_evals += 1;
-        if self.k[0].iter().any(|v| !v.is_finite()) {
-            return Err(Error::NonFiniteState { t: self.t });
-        }
+        self.sys.rhs(self.t, &self.x, &mut self.k[0], &mut self.ws)?;
+        check_finite_state("right-hand side", self.t, &self.k[0])?;
         self.fsal_valid = true;
         Ok(())
     }
 
-    /// Stages for step h; returns false if a stage is non-finite.
-    fn stages(&mut self, h: f64) -> bool {
+    /// Stages for step h; `Ok(false)` if a stage is non-finite.
+    fn stages(&mut self, h: f64) -> Result<bool, S::Error> {
         let n = self.x.len();
         let t = self.t;
         let x = &self.x;
         let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
         let xs = &mut self.x_stage;
+        let ws = &mut self.ws;
+        self.stats.rhs_evals += 6;
         for i in 0..n {
             xs[i] = x[i] + h * A21 * k1[i];
         }
-        self.sys.rhs(t + C2 * h, xs, k2);
+        self.sys.rhs(t + C2 * h, xs, k2, ws)?;
         for i in 0..n {
             xs[i] = x[i] + h * (A31 * k1[i] + A32 * k2[i]);
         }
-        self.sys.rhs(t + C3 * h, xs, k3);
+        self.sys.rhs(t + C3 * h, xs, k3, ws)?;
         for i in 0..n {
             xs[i] = x[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
         }
-        self.sys.rhs(t + C4 * h, xs, k4);
+        self.sys.rhs(t + C4 * h, xs, k4, ws)?;
         for i in 0..n {
             xs[i] = x[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
         }
-        self.sys.rhs(t + C5 * h, xs, k5);
+        self.sys.rhs(t + C5 * h, xs, k5, ws)?;
         for i in 0..n {
             xs[i] =
                 x[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
         }
-        self.sys.rhs(t + h, xs, k6);
+        self.sys.rhs(t + h, xs, k6, ws)?;
         let xn = &mut self.x_new;
         for i in 0..n {
             xn[i] =
                 x[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i]);
         }
-        self.sys.rhs(t + h, xn, k7);
-        self.stats.rhs_evals += 6;
+        self.sys.rhs(t + h, xn, k7, ws)?;
         for i in 0..n {
             self.err[i] =
                 h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
         }
-        xn.iter().chain(k7.iter()).all(|v| v.is_finite()) && self.err.iter().all(|v| v.is_finite())
+        Ok(xn.iter().chain(k7.iter()).all(|v| v.is_finite())
+            && self.err.iter().all(|v| v.is_finite()))
     }
 
     fn dense_coefficients(&mut self, h: f64) {
@@ -295,6 +333,8 @@ fn dense_eval(rcont: &[Vec<f64>; 5], t_dense: f64, h: f64, t: f64, out: &mut [f6
 }
 
 impl<S: OdeSystem, E: EventFunctions> Stepper for Dopri5<S, E> {
+    type Error = S::Error;
+
     fn t(&self) -> f64 {
         self.t
     }
@@ -307,13 +347,13 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Dopri5<S, E> {
         self.t_end
     }
 
-    fn set_t_end(&mut self, t_end: f64) -> Result<()> {
+    fn set_t_end(&mut self, t_end: f64) -> Result<(), S::Error> {
         self.t_end = checked_t_end(self.t, t_end)?;
         self.finished = false;
         Ok(())
     }
 
-    fn step(&mut self) -> Result<StepOutcome> {
+    fn step(&mut self) -> Result<StepOutcome, S::Error> {
         if self.finished {
             return Ok(StepOutcome::ReachedEnd);
         }
@@ -327,17 +367,24 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Dopri5<S, E> {
             let (h_clipped, last) =
                 begin_attempt(&self.stats, self.max_steps, self.t, self.t_end, h)?;
             h = h_clipped;
-            if !self.stages(h) {
+            if !self.stages(h)? {
                 nonfinite += 1;
                 self.stats.rejected += 1;
                 if nonfinite > MAX_NONFINITE_RETRIES {
-                    return Err(Error::NonFiniteState { t: self.t + h });
+                    let mut index = self.x_new.iter().chain(&self.k[6]).chain(&self.err);
+                    let index = index.position(|v| !v.is_finite()).unwrap_or(0) % self.x.len().max(1);
+                    return Err(Error::NonFiniteState {
+                        what: "trial stage",
+                        index,
+                        t: self.t + h,
+                    }
+                    .into());
                 }
                 h *= 0.1;
                 last_rejected = true;
                 continue;
             }
-            let err = error_norm(&self.err, &self.x, &self.x_new, &self.tol);
+            let err = error_norm(&self.err, &self.x, &self.x_new, self.rtol, &self.atol);
             let fac11 = err.powf(EXPO1);
             if err <= 1.0 {
                 let fac =
@@ -383,12 +430,8 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Dopri5<S, E> {
         Ok(StepOutcome::Step)
     }
 
-    fn reset(&mut self, t: f64, x: &[f64]) -> Result<()> {
-        assert_eq!(
-            x.len(),
-            self.x.len(),
-            "state length must equal the system dimension"
-        );
+    fn reset(&mut self, t: f64, x: &[f64]) -> Result<(), S::Error> {
+        check_len("x", x.len(), self.x.len())?;
         check_start(t, x, self.t_end)?;
         self.t = t;
         self.x.copy_from_slice(x);

@@ -51,7 +51,7 @@ impl<E: EventFunctions> EventTracker<E> {
         }
         self.events.eval(t, x, &mut self.g_old);
         stats.event_evals += 1;
-        check_finite(&self.g_old)
+        super::check_finite_state("event function", t, &self.g_old)
     }
 
     /// Detect and locate crossings over `[t0, t1]` (`x1` = state at `t1`, `interp(t, out)` =
@@ -72,7 +72,7 @@ impl<E: EventFunctions> EventTracker<E> {
         }
         self.events.eval(t1, x1, &mut self.g_new);
         stats.event_evals += 1;
-        check_finite(&self.g_new)?;
+        super::check_finite_state("event function", t1, &self.g_new)?;
         self.found.clear();
         for i in 0..m {
             let (a, b) = (self.g_old[i], self.g_new[i]);
@@ -155,7 +155,7 @@ impl<E: EventFunctions> EventTracker<E> {
     ) -> Result<()> {
         self.events.eval(t, x, &mut self.g_old);
         stats.event_evals += 1;
-        check_finite(&self.g_old)
+        super::check_finite_state("event function", t, &self.g_old)
     }
 
     /// Illinois iteration on ψ(t) = sign · g_i(t, x(t)); ψ(t0) < 0 ≤ ψ(t1).
@@ -201,9 +201,10 @@ impl<E: EventFunctions> EventTracker<E> {
             stats.event_evals += 1;
             let fc = sign * self.g_tmp[i];
             if !fc.is_finite() {
-                return Err(Error::NonFinite {
-                    name: "event function",
-                    value: fc,
+                return Err(Error::NonFiniteState {
+                    what: "event function",
+                    index: i,
+                    t: c,
                 });
             }
             if fc < 0.0 {
@@ -231,16 +232,4 @@ impl<E: EventFunctions> EventTracker<E> {
             t: b,
         })
     }
-}
-
-fn check_finite(g: &[f64]) -> Result<()> {
-    for &v in g {
-        if !v.is_finite() {
-            return Err(Error::NonFinite {
-                name: "event function",
-                value: v,
-            });
-        }
-    }
-    Ok(())
 }

@@ -1,5 +1,6 @@
-//! ODE integrators with event location: explicit Dormand–Prince 5(4), stiff Radau IIA 5 and a
-//! discrete-gradient method for port-Hamiltonian systems.
+//! ODE integrators with event location: explicit Dormand–Prince 5(4), stiff Radau IIA 5,
+//! fixed-step classical Runge–Kutta 4 and a discrete-gradient method for port-Hamiltonian
+//! systems — one ODE contract used by every crate of the workspace.
 //!
 //! # Problem
 //!
@@ -10,8 +11,14 @@
 //!
 //! A model implements [`OdeSystem`] (state as `&[f64]` slices, so it may keep its own state in
 //! stack types such as `SVector<f64, N>` and copy in and out of slices; see the example below).
-//! Zero-crossing functions implement [`EventFunctions`] (or use [`EventFn`] for one scalar
-//! function, [`NoEvents`] for none).
+//! Its right-hand side is *fallible* (it returns the model's own error type, into which the
+//! solvers' errors convert) and takes a *caller-owned workspace* (scratch memory created once
+//! per solver by [`OdeSystem::workspace`], or handed over with `with_workspace` and recovered
+//! with `into_workspace` to reuse it over a sweep). Zero-crossing functions implement
+//! [`EventFunctions`] (or use [`EventFn`] for one scalar function, [`NoEvents`] for none).
+//! One options type ([`SolverOptions`]) and one method enum ([`Method`]) serve every solver;
+//! every result carries [`SolverStats`]. Reference problems with exact solutions or
+//! invariants for tests are in [`test_models`].
 //!
 //! # Two ways to integrate
 //!
@@ -32,6 +39,7 @@
 //! |---|---|---|---|
 //! | [`Dopri5`] | explicit Runge–Kutta, Dormand & Prince (1980), 5(4) with FSAL | 5, dense output 4 | non-stiff problems |
 //! | [`Radau5`] | implicit Radau IIA, 3 stages, Hairer & Wanner (1996) RADAU5 | 5 (stage order 3), dense output 3 | stiff problems (contact, high-gain, μ ≫ 1) |
+//! | [`Rk4`] | classical Runge–Kutta, fixed step [`SolverOptions::fixed_step`] | 4, dense output 3 (Hermite) | reproducing fixed-step computations |
 //! | [`DiscreteGradient`] ([`discrete_gradient`]) | implicit midpoint discrete gradient (Gonzalez 1996) | 2, fixed step | port-Hamiltonian systems: exact discrete power balance |
 //!
 //! # Error control
@@ -43,8 +51,9 @@
 //! err  = sqrt( (1/n) Σ_i (e_i / sk_i)² )          step accepted iff err ≤ 1
 //! ```
 //!
-//! `rtol` is dimensionless, `atol` is in state units (the same for all components: scale the
-//! state if components differ by orders of magnitude).
+//! `rtol` is dimensionless, `atol` is in state units: one value for all components
+//! ([`Tolerances::atol`]) or one per component ([`SolverOptions::atol_vector`], for states
+//! whose components have different units or scales).
 //!
 //! [`Dopri5`] uses these weights with its order-4 estimate. [`Radau5`] follows RADAU5: its
 //! embedded estimate is of order 3, so it works with the transformed tolerances
@@ -79,12 +88,16 @@
 //!
 //! # Errors
 //!
-//! Invalid options ([`Tolerances`], [`SolverOptions`]) give [`Error::NonPositive`],
-//! [`Error::NonFinite`], [`Error::OutOfRange`] or [`Error::NotIncreasing`]; a non-finite
-//! right-hand side at an accepted state gives [`Error::NonFiniteState`] (a non-finite value in a
-//! trial stage is treated as a step rejection with `h ← h/10`, at most [`MAX_NONFINITE_RETRIES`]
-//! times in a row); a step size below `16 ε |t|` gives [`Error::StepSizeUnderflow`]; more than
-//! `max_steps` attempted steps give [`Error::TooManySteps`].
+//! An `Err` of the model's right-hand side or Jacobian stops the solver and is returned
+//! unchanged. Invalid options ([`Tolerances`], [`SolverOptions`]) give [`Error::NonPositive`],
+//! [`Error::NonFinite`], [`Error::OutOfRange`] or [`Error::NotIncreasing`]; a state or
+//! `atol_vector` of the wrong length gives [`Error::DimensionMismatch`]; a non-finite
+//! right-hand side, Jacobian or event function at an accepted state gives
+//! [`Error::NonFiniteState`] naming what was evaluated, the first non-finite component and the
+//! time (a non-finite value in a trial stage is treated as a step rejection with `h ← h/10`,
+//! at most [`MAX_NONFINITE_RETRIES`] times in a row); a step size below `16 ε |t|` gives
+//! [`Error::StepSizeUnderflow`]; more than `max_steps` attempted steps give
+//! [`Error::TooManySteps`].
 //!
 //! # Example: a fixed-size (stack) model and a terminal event
 //!
@@ -97,11 +110,15 @@
 //!
 //! struct Oscillator { omega: f64 }
 //! impl OdeSystem for Oscillator {
+//!     type Workspace = ();
+//!     type Error = phs_core::Error;
 //!     fn dim(&self) -> usize { 2 }
-//!     fn rhs(&self, _t: f64, x: &[f64], dxdt: &mut [f64]) {
+//!     fn workspace(&self) {}
+//!     fn rhs(&self, _t: f64, x: &[f64], dxdt: &mut [f64], _ws: &mut ()) -> phs_core::Result<()> {
 //!         let x = SVector::<f64, 2>::from_column_slice(x);           // stack copy
 //!         let f = SVector::<f64, 2>::new(x[1], -self.omega * self.omega * x[0]);
 //!         dxdt.copy_from_slice(f.as_slice());
+//!         Ok(())
 //!     }
 //! }
 //!
@@ -132,13 +149,16 @@ mod dopri5;
 mod events;
 mod linalg;
 mod radau5;
+mod rk4;
 mod solve;
+pub mod test_models;
 
 pub use discrete_gradient::{
     DG_BLEND_REL, DG_MAX_NEWTON, DgStep, DiscreteGradient, DiscreteGradientOptions, dg_blend,
     discrete_gradient,
 };
 pub use dopri5::Dopri5;
+pub use rk4::Rk4;
 pub use events::MAX_ROOT_ITERATIONS;
 pub use radau5::{RADAU5_MAX_NEWTON, Radau5};
 pub use solve::{Solution, solve, solve_stepper};
@@ -154,19 +174,77 @@ pub const MAX_NONFINITE_RETRIES: usize = 20;
 /// dominated by round-off and the step size collapses.
 pub const MIN_RTOL: f64 = 100.0 * f64::EPSILON;
 
-/// An ODE `dx/dt = f(t, x)` (t in s).
+/// An ODE `dx/dt = f(t, x)` (t in s): the model side of the ODE contract.
+///
+/// * **Fallible**: [`rhs`](Self::rhs) and [`jacobian`](Self::jacobian) return the model's own
+///   error type ([`Error`](Self::Error), e.g. a configuration outside the model's domain); the
+///   solver stops at the first `Err` and returns it unchanged. Solver failures
+///   ([`crate::Error`]: step budget, step-size underflow, …) convert into the same type, so a
+///   crate's solve functions return that crate's error enum. Non-finite *values* are not
+///   errors of the model: the solver rejects the trial step (`h ← h/10`) and gives up with
+///   [`crate::Error::NonFiniteState`] after [`MAX_NONFINITE_RETRIES`] attempts, or at once at
+///   an accepted point.
+/// * **Caller-owned workspace**: scratch memory of the evaluation ([`Workspace`](Self::Workspace),
+///   `()` for none) is created once by [`workspace`](Self::workspace) — the steppers do it when
+///   they are created, or take one through `with_workspace` so that a sweep reuses it — and
+///   passed to every call, so the model needs no interior mutability and no per-thread state.
 ///
 /// Implemented for references, so a stepper may own a `&Model`.
+///
+/// # Examples
+/// A model with a workspace and a domain error:
+/// ```
+/// use phs_core::ode::{solve, Method, NoEvents, OdeSystem, SolverOptions};
+///
+/// /// ẋ = −x / (1 − x), defined for x < 1.
+/// struct Saturating;
+/// impl OdeSystem for Saturating {
+///     type Workspace = ();
+///     type Error = phs_core::Error;
+///     fn dim(&self) -> usize { 1 }
+///     fn workspace(&self) {}
+///     fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64], _ws: &mut ()) -> phs_core::Result<()> {
+///         if x[0] >= 1.0 {
+///             return Err(phs_core::Error::OutOfRange { name: "x", value: x[0], min: f64::NEG_INFINITY, max: 1.0 });
+///         }
+///         dx[0] = -x[0] / (1.0 - x[0]);
+///         Ok(())
+///     }
+/// }
+/// let opts = SolverOptions::new(1e-8, 1e-10)?;
+/// let sol = solve(Method::Dopri5, &Saturating, 0.0, &[0.5], 1.0, &NoEvents, &opts)?;
+/// assert!(sol.last_state()[0] < 0.5);
+/// assert!(solve(Method::Dopri5, &Saturating, 0.0, &[2.0], 1.0, &NoEvents, &opts).is_err());
+/// # Ok::<(), phs_core::Error>(())
+/// ```
 pub trait OdeSystem {
+    /// Scratch memory of [`rhs`](Self::rhs)/[`jacobian`](Self::jacobian) (`()` for none).
+    type Workspace;
+    /// The model's error type; solver errors convert into it.
+    type Error: From<Error>;
+
     /// State dimension n.
     fn dim(&self) -> usize;
 
+    /// A fresh workspace for this model (called once per solver, not per step).
+    fn workspace(&self) -> Self::Workspace;
+
     /// Right-hand side: writes `f(t, x)` into `dxdt` (both of length [`dim`](Self::dim)).
-    fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]);
+    ///
+    /// # Errors
+    /// The model's own errors (the solver returns them unchanged).
+    fn rhs(
+        &self,
+        t: f64,
+        x: &[f64],
+        dxdt: &mut [f64],
+        ws: &mut Self::Workspace,
+    ) -> std::result::Result<(), Self::Error>;
 
     /// Jacobian `∂f/∂x` (n×n) at `(t, x)` into `jac`, used by the implicit methods.
     ///
-    /// The default uses forward differences, column by column:
+    /// The default uses forward differences, column by column
+    /// ([`finite_difference_jacobian`]):
     ///
     /// ```text
     /// δ_j = sqrt(ε) · max(|x_j|, 1)          (ε = f64::EPSILON ≈ 2.2e-16)
@@ -178,29 +256,56 @@ pub trait OdeSystem {
     /// iterations; override with an analytic Jacobian for speed or very badly scaled states.
     /// The default allocates two n-vectors per call (Jacobians are evaluated rarely).
     ///
+    /// # Errors
+    /// As [`rhs`](Self::rhs).
+    ///
     /// # Examples
     /// ```
     /// use nalgebra::DMatrix;
     /// use phs_core::ode::{FnSystem, OdeSystem};
     /// let decay = FnSystem::new(1, |_t: f64, x: &[f64], dx: &mut [f64]| dx[0] = -3.0 * x[0]);
     /// let mut jac = DMatrix::zeros(1, 1);
-    /// decay.jacobian(0.0, &[2.0], &mut jac);
+    /// decay.jacobian(0.0, &[2.0], &mut jac, &mut ())?;
     /// approx::assert_abs_diff_eq!(jac[(0, 0)], -3.0, epsilon = 1e-6);
+    /// # Ok::<(), phs_core::Error>(())
     /// ```
-    fn jacobian(&self, t: f64, x: &[f64], jac: &mut DMatrix<f64>) {
-        finite_difference_jacobian(self, t, x, jac);
+    fn jacobian(
+        &self,
+        t: f64,
+        x: &[f64],
+        jac: &mut DMatrix<f64>,
+        ws: &mut Self::Workspace,
+    ) -> std::result::Result<(), Self::Error> {
+        finite_difference_jacobian(self, t, x, jac, ws)
     }
 }
 
 impl<T: OdeSystem + ?Sized> OdeSystem for &T {
+    type Workspace = T::Workspace;
+    type Error = T::Error;
     fn dim(&self) -> usize {
         (**self).dim()
     }
-    fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]) {
-        (**self).rhs(t, x, dxdt)
+    fn workspace(&self) -> T::Workspace {
+        (**self).workspace()
     }
-    fn jacobian(&self, t: f64, x: &[f64], jac: &mut DMatrix<f64>) {
-        (**self).jacobian(t, x, jac)
+    fn rhs(
+        &self,
+        t: f64,
+        x: &[f64],
+        dxdt: &mut [f64],
+        ws: &mut T::Workspace,
+    ) -> std::result::Result<(), T::Error> {
+        (**self).rhs(t, x, dxdt, ws)
+    }
+    fn jacobian(
+        &self,
+        t: f64,
+        x: &[f64],
+        jac: &mut DMatrix<f64>,
+        ws: &mut T::Workspace,
+    ) -> std::result::Result<(), T::Error> {
+        (**self).jacobian(t, x, jac, ws)
     }
 }
 
@@ -208,22 +313,24 @@ impl<T: OdeSystem + ?Sized> OdeSystem for &T {
 /// (`δ_j = √ε · max(|x_j|, 1)`, backward where `x_j + δ_j` overflows). Non-finite values of the
 /// right-hand side propagate into `jac`; the solvers check it.
 ///
-/// # Panics
-/// If `x.len()` or the shape of `jac` differs from `sys.dim()`.
-#[track_caller]
+/// # Errors
+/// The model's errors; [`Error::DimensionMismatch`] if `x.len()` or the shape of `jac` differs
+/// from `sys.dim()`.
 pub fn finite_difference_jacobian<S: OdeSystem + ?Sized>(
     sys: &S,
     t: f64,
     x: &[f64],
     jac: &mut DMatrix<f64>,
-) {
+    ws: &mut S::Workspace,
+) -> std::result::Result<(), S::Error> {
     let n = sys.dim();
-    assert_eq!(x.len(), n, "state length must equal dim()");
-    assert_eq!(jac.shape(), (n, n), "Jacobian must be dim × dim");
+    check_len("x", x.len(), n)?;
+    check_len("Jacobian rows", jac.nrows(), n)?;
+    check_len("Jacobian columns", jac.ncols(), n)?;
     let mut f0 = vec![0.0; n];
     let mut f1 = vec![0.0; n];
     let mut xp = x.to_vec();
-    sys.rhs(t, x, &mut f0);
+    sys.rhs(t, x, &mut f0, ws)?;
     let sqrt_eps = f64::EPSILON.sqrt();
     for j in 0..n {
         let delta = sqrt_eps * x[j].abs().max(1.0);
@@ -234,23 +341,47 @@ pub fn finite_difference_jacobian<S: OdeSystem + ?Sized>(
         }
         // The step actually taken (representable), for a consistent quotient.
         let d = xp[j] - x[j];
-        sys.rhs(t, &xp, &mut f1);
+        sys.rhs(t, &xp, &mut f1, ws)?;
         for i in 0..n {
             jac[(i, j)] = (f1[i] - f0[i]) / d;
         }
         xp[j] = x[j];
     }
+    Ok(())
 }
 
-/// An [`OdeSystem`] from a closure `f(t, x, dxdt)`.
+/// [`Error::DimensionMismatch`] unless `got == expected`.
+pub(crate) fn check_len(name: &'static str, got: usize, expected: usize) -> Result<()> {
+    if got == expected {
+        Ok(())
+    } else {
+        Err(Error::DimensionMismatch {
+            name,
+            expected,
+            got,
+        })
+    }
+}
+
+/// [`Error::NonFiniteState`] naming the first non-finite entry of `v`, if any.
+pub(crate) fn check_finite_state(what: &'static str, t: f64, v: &[f64]) -> Result<()> {
+    match v.iter().position(|x| !x.is_finite()) {
+        None => Ok(()),
+        Some(index) => Err(Error::NonFiniteState { what, index, t }),
+    }
+}
+
+/// An [`OdeSystem`] from an infallible closure `f(t, x, dxdt)` (no workspace; errors are
+/// [`crate::Error`]).
 ///
 /// # Examples
 /// ```
 /// use phs_core::ode::{FnSystem, OdeSystem};
 /// let decay = FnSystem::new(1, |_t: f64, x: &[f64], dx: &mut [f64]| dx[0] = -x[0]);
 /// let mut dx = [0.0];
-/// decay.rhs(0.0, &[2.0], &mut dx);
+/// decay.rhs(0.0, &[2.0], &mut dx, &mut ())?;
 /// assert_eq!(dx[0], -2.0);
+/// # Ok::<(), phs_core::Error>(())
 /// ```
 #[derive(Clone, Copy, Debug)]
 pub struct FnSystem<F> {
@@ -266,11 +397,15 @@ impl<F: Fn(f64, &[f64], &mut [f64])> FnSystem<F> {
 }
 
 impl<F: Fn(f64, &[f64], &mut [f64])> OdeSystem for FnSystem<F> {
+    type Workspace = ();
+    type Error = Error;
     fn dim(&self) -> usize {
         self.dim
     }
-    fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]) {
-        (self.f)(t, x, dxdt)
+    fn workspace(&self) {}
+    fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64], _ws: &mut ()) -> Result<()> {
+        (self.f)(t, x, dxdt);
+        Ok(())
     }
 }
 
@@ -473,6 +608,13 @@ pub struct SolverOptions {
     pub max_steps: usize,
     /// What [`solve`] records (default [`Record::Steps`]).
     pub record: Record,
+    /// Per-component absolute tolerances (state units, each `> 0`), overriding
+    /// `tolerances.atol` when set (default `None`); the length must equal the system
+    /// dimension (checked when a stepper is created).
+    pub atol_vector: Option<Vec<f64>>,
+    /// Step size (s) of the fixed-step method [`Method::Rk4`] (required by it, ignored by the
+    /// adaptive methods; default `None`).
+    pub fixed_step: Option<f64>,
 }
 
 impl Default for SolverOptions {
@@ -483,6 +625,8 @@ impl Default for SolverOptions {
             h_max: f64::INFINITY,
             max_steps: 100_000,
             record: Record::Steps,
+            atol_vector: None,
+            fixed_step: None,
         }
     }
 }
@@ -543,6 +687,52 @@ impl SolverOptions {
         self
     }
 
+    /// Set per-component absolute tolerances (state units).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] / [`Error::NonPositive`] for an entry that is not finite and
+    /// positive.
+    ///
+    /// # Examples
+    /// A position in m and a velocity in m/s with their own absolute tolerances:
+    /// ```
+    /// use phs_core::ode::SolverOptions;
+    /// let opts = SolverOptions::new(1e-8, 1e-10)?.with_atol_vector(vec![1e-9, 1e-6])?;
+    /// assert_eq!(opts.atol_components(2)?, vec![1e-9, 1e-6]);
+    /// assert!(opts.atol_components(3).is_err());
+    /// # Ok::<(), phs_core::Error>(())
+    /// ```
+    pub fn with_atol_vector(mut self, atol: Vec<f64>) -> Result<Self> {
+        self.atol_vector = Some(atol);
+        self.validate()?;
+        Ok(self)
+    }
+
+    /// Set the step size (s) of the fixed-step method [`Method::Rk4`].
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`], [`Error::NonPositive`].
+    pub fn with_fixed_step(mut self, h: f64) -> Result<Self> {
+        self.fixed_step = Some(h);
+        self.validate()?;
+        Ok(self)
+    }
+
+    /// The absolute tolerance of each of the `n` state components: `atol_vector`, or
+    /// `tolerances.atol` repeated.
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`] if `atol_vector` does not have `n` entries.
+    pub fn atol_components(&self, n: usize) -> Result<Vec<f64>> {
+        match &self.atol_vector {
+            Some(v) => {
+                check_len("atol_vector", v.len(), n)?;
+                Ok(v.clone())
+            }
+            None => Ok(vec![self.tolerances.atol; n]),
+        }
+    }
+
     /// Check all fields (the [`Record::Times`] range is checked by [`solve`]).
     ///
     /// # Errors
@@ -571,6 +761,14 @@ impl SolverOptions {
                 name: "max_steps",
                 value: 0.0,
             });
+        }
+        if let Some(v) = &self.atol_vector {
+            for &a in v {
+                crate::ensure_positive("atol_vector", a)?;
+            }
+        }
+        if let Some(h) = self.fixed_step {
+            crate::ensure_positive("fixed_step", h)?;
         }
         if let Record::Times(ts) = &self.record {
             for (i, &t) in ts.iter().enumerate() {
@@ -658,10 +856,13 @@ pub struct SolverStats {
     pub event_evals: usize,
 }
 
-/// An adaptive integrator advanced one step at a time (for hybrid systems).
+/// An integrator advanced one step at a time (for hybrid systems).
 ///
-/// Implemented by [`Dopri5`] and [`Radau5`].
+/// Implemented by [`Dopri5`], [`Radau5`] and [`Rk4`]; errors are the model's
+/// ([`OdeSystem::Error`]).
 pub trait Stepper {
+    /// Error type (the model's [`OdeSystem::Error`]).
+    type Error: From<Error>;
     /// Current time (s).
     fn t(&self) -> f64;
     /// Current state.
@@ -672,22 +873,21 @@ pub trait Stepper {
     ///
     /// # Errors
     /// [`Error::NonFinite`], [`Error::NonPositive`] (for `t_end − t ≤ 0`).
-    fn set_t_end(&mut self, t_end: f64) -> Result<()>;
+    fn set_t_end(&mut self, t_end: f64) -> Result<(), Self::Error>;
     /// Advance one accepted step (or to the first terminal event in it).
     ///
     /// # Errors
     /// See the [module documentation](self).
-    fn step(&mut self) -> Result<StepOutcome>;
+    fn step(&mut self) -> Result<StepOutcome, Self::Error>;
     /// Restart from `(t, x)` (s, state), e.g. after a reset map: step history, step-size
     /// controller and event signs are re-initialised; `t_end` and statistics are kept.
     ///
     /// # Errors
     /// [`Error::NonFinite`] for a non-finite `t` or state, [`Error::NonPositive`] if
-    /// `t ≥ t_end`, [`Error::NonFiniteState`] if `f(t, x)` is not finite.
-    ///
-    /// # Panics
-    /// If `x.len()` differs from the system dimension.
-    fn reset(&mut self, t: f64, x: &[f64]) -> Result<()>;
+    /// `t ≥ t_end`, [`Error::NonFiniteState`] if `f(t, x)` is not finite,
+    /// [`Error::DimensionMismatch`] if `x.len()` differs from the system dimension; the
+    /// model's errors.
+    fn reset(&mut self, t: f64, x: &[f64]) -> Result<(), Self::Error>;
     /// Start time of the last step (s): the dense output is valid on
     /// `[last_step_start(), t()]`.
     fn last_step_start(&self) -> f64;
@@ -713,6 +913,9 @@ pub enum Method {
     Dopri5,
     /// Implicit Radau IIA of order 5 ([`Radau5`]), for stiff problems.
     Radau5,
+    /// Classical 4th-order Runge–Kutta with the fixed step [`SolverOptions::fixed_step`]
+    /// ([`Rk4`]): for reproducing fixed-step computations, not for accuracy.
+    Rk4,
 }
 
 /// Validate `t0`, `x0`, `t_end` for a stepper.
@@ -781,15 +984,15 @@ pub(crate) fn assert_in_last_step(t: f64, t_prev: f64, t_now: f64, out_len: usiz
     );
 }
 
-/// Weighted RMS norm of `e` with weights `atol + rtol max(|a|, |b|)`.
-pub(crate) fn error_norm(e: &[f64], a: &[f64], b: &[f64], tol: &Tolerances) -> f64 {
+/// Weighted RMS norm of `e` with weights `atol_i + rtol max(|a_i|, |b_i|)`.
+pub(crate) fn error_norm(e: &[f64], a: &[f64], b: &[f64], rtol: f64, atol: &[f64]) -> f64 {
     let n = e.len();
     if n == 0 {
         return 0.0;
     }
     let mut s = 0.0;
     for i in 0..n {
-        let sk = tol.atol + tol.rtol * a[i].abs().max(b[i].abs());
+        let sk = atol[i] + rtol * a[i].abs().max(b[i].abs());
         let r = e[i] / sk;
         s += r * r;
     }
@@ -797,23 +1000,26 @@ pub(crate) fn error_norm(e: &[f64], a: &[f64], b: &[f64], tol: &Tolerances) -> f
 }
 
 /// Hairer's starting step size (Hairer, Nørsett & Wanner 1993, Sec. II.4) for a method of
-/// `order`. `f0 = f(t, x)`; uses `x1`, `f1` as scratch. Returns (h, rhs evaluations).
+/// `order` with weights `atol_i + rtol |x_i|`. `f0 = f(t, x)`; uses `x1`, `f1` as scratch
+/// (one right-hand-side evaluation).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn initial_step<S: OdeSystem>(
     sys: &S,
+    ws: &mut S::Workspace,
     t: f64,
     x: &[f64],
     f0: &[f64],
     order: i32,
     h_limit: f64,
-    tol: &Tolerances,
+    (rtol, atol): (f64, &[f64]),
     x1: &mut [f64],
     f1: &mut [f64],
-) -> f64 {
+) -> Result<f64, S::Error> {
     let n = x.len();
     let mut dnf = 0.0;
     let mut dny = 0.0;
     for i in 0..n {
-        let sk = tol.atol + tol.rtol * x[i].abs();
+        let sk = atol[i] + rtol * x[i].abs();
         dnf += (f0[i] / sk).powi(2);
         dny += (x[i] / sk).powi(2);
     }
@@ -826,10 +1032,10 @@ pub(crate) fn initial_step<S: OdeSystem>(
     for i in 0..n {
         x1[i] = x[i] + h * f0[i];
     }
-    sys.rhs(t + h, x1, f1);
+    sys.rhs(t + h, x1, f1, ws)?;
     let mut der2 = 0.0;
     for i in 0..n {
-        let sk = tol.atol + tol.rtol * x[i].abs();
+        let sk = atol[i] + rtol * x[i].abs();
         der2 += ((f1[i] - f0[i]) / sk).powi(2);
     }
     let der2 = der2.sqrt() / h;
@@ -841,5 +1047,5 @@ pub(crate) fn initial_step<S: OdeSystem>(
     } else {
         (0.01 / der12).powf(1.0 / f64::from(order))
     };
-    (100.0 * h).min(h1).min(h_limit)
+    Ok((100.0 * h).min(h1).min(h_limit))
 }

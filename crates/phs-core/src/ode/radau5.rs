@@ -11,10 +11,10 @@ use super::events::EventTracker;
 use super::linalg::DenseLu;
 use super::{
     EventFunctions, EventHit, MAX_NONFINITE_RETRIES, NoEvents, OdeSystem, SolverOptions,
-    SolverStats, StepOutcome, Stepper, Tolerances, assert_in_last_step, begin_attempt, check_start,
-    checked_t_end, initial_step,
+    SolverStats, StepOutcome, Stepper, assert_in_last_step, begin_attempt, check_finite_state,
+    check_len, check_start, checked_t_end, initial_step,
 };
-use crate::{Error, Result};
+use crate::Error;
 
 // Nodes c1, c2 (c3 = 1) of the 3-stage Radau IIA method: roots of the Radau polynomial,
 // c = (4 ∓ √6)/10.
@@ -73,13 +73,13 @@ const MAX_SINGULAR: usize = 5;
 
 /// Tolerances as RADAU5 uses them internally (Hairer & Wanner 1996, Sec. IV.8): the embedded
 /// estimate is of order 3, so the user's `rtol` is mapped to `rtol' = 0.1 rtol^(2/3)` and
-/// `atol' = rtol' · atol/rtol`.
-fn internal_tolerances(tol: &Tolerances) -> Tolerances {
-    let rtol = 0.1 * tol.rtol.powf(2.0 / 3.0);
-    Tolerances {
-        rtol,
-        atol: rtol * (tol.atol / tol.rtol),
+/// `atol'_i = rtol' · atol_i/rtol`.
+fn internal_tolerances(rtol: f64, atol: &mut [f64]) -> f64 {
+    let rtol_internal = 0.1 * rtol.powf(2.0 / 3.0);
+    for a in atol {
+        *a *= rtol_internal / rtol;
     }
+    rtol_internal
 }
 
 /// Outcome of one simplified Newton solve.
@@ -137,12 +137,13 @@ enum Newton {
 /// assert!(s.stats().steps < 300, "{:?}", s.stats());
 /// # Ok::<(), phs_core::Error>(())
 /// ```
-#[derive(Debug)]
-pub struct Radau5<S, E = NoEvents> {
+pub struct Radau5<S: OdeSystem, E = NoEvents> {
     sys: S,
+    ws: S::Workspace,
     tracker: EventTracker<E>,
-    /// Internal (transformed) tolerances.
-    tol: Tolerances,
+    /// Internal (transformed) tolerances: rtol' and atol'_i per component.
+    rtol: f64,
+    atol: Vec<f64>,
     h_max: f64,
     h_initial: Option<f64>,
     max_steps: usize,
@@ -192,17 +193,27 @@ pub struct Radau5<S, E = NoEvents> {
     stats: SolverStats,
 }
 
+impl<S: OdeSystem, E> std::fmt::Debug for Radau5<S, E> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Radau5")
+            .field("t", &self.t)
+            .field("t_end", &self.t_end)
+            .field("x", &self.x)
+            .field("h", &self.h)
+            .field("stats", &self.stats)
+            .finish_non_exhaustive()
+    }
+}
+
 impl<S: OdeSystem, E: EventFunctions> Radau5<S, E> {
-    /// Create a stepper at `(t0, x0)` integrating towards `t_end > t0` (s).
+    /// Create a stepper at `(t0, x0)` integrating towards `t_end > t0` (s), with a fresh
+    /// workspace of the model ([`OdeSystem::workspace`]).
     ///
     /// # Errors
-    /// Invalid options ([`SolverOptions::validate`]); [`Error::NonFinite`] for non-finite
-    /// `t0`, `t_end` or `x0`; [`Error::NonPositive`] if `t_end ≤ t0`;
-    /// [`Error::NonFiniteState`] if `f(t0, x0)` is not finite.
-    ///
-    /// # Panics
-    /// If `x0.len() != sys.dim()`.
-    #[track_caller]
+    /// Invalid options ([`SolverOptions::validate`]); [`Error::DimensionMismatch`] if
+    /// `x0.len() != sys.dim()` or the `atol_vector` length differs; [`Error::NonFinite`] for
+    /// non-finite `t0`, `t_end` or `x0`; [`Error::NonPositive`] if `t_end ≤ t0`;
+    /// [`Error::NonFiniteState`] if `f(t0, x0)` is not finite; the model's errors.
     pub fn new(
         sys: S,
         events: E,
@@ -210,18 +221,39 @@ impl<S: OdeSystem, E: EventFunctions> Radau5<S, E> {
         x0: &[f64],
         t_end: f64,
         opts: &SolverOptions,
-    ) -> Result<Self> {
+    ) -> Result<Self, S::Error> {
+        let ws = sys.workspace();
+        Self::with_workspace(sys, ws, events, t0, x0, t_end, opts)
+    }
+
+    /// As [`Radau5::new`] with a caller-provided workspace (e.g. one recovered with
+    /// [`Radau5::into_workspace`] from an earlier solve).
+    ///
+    /// # Errors
+    /// As [`Radau5::new`].
+    pub fn with_workspace(
+        sys: S,
+        ws: S::Workspace,
+        events: E,
+        t0: f64,
+        x0: &[f64],
+        t_end: f64,
+        opts: &SolverOptions,
+    ) -> Result<Self, S::Error> {
         let n = sys.dim();
-        assert_eq!(x0.len(), n, "x0 length must equal the system dimension");
+        check_len("x0", x0.len(), n)?;
         opts.validate()?;
         check_start(t0, x0, t_end)?;
-        let tol = internal_tolerances(&opts.tolerances);
-        let fnewt = (10.0 * f64::EPSILON / tol.rtol).max(0.03f64.min(tol.rtol.sqrt()));
+        let mut atol = opts.atol_components(n)?;
+        let rtol = internal_tolerances(opts.tolerances.rtol, &mut atol);
+        let fnewt = (10.0 * f64::EPSILON / rtol).max(0.03f64.min(rtol.sqrt()));
         let z = || vec![0.0; n];
         let mut s = Self {
             sys,
+            ws,
             tracker: EventTracker::new(events, n),
-            tol,
+            rtol,
+            atol,
             h_max: opts.h_max,
             h_initial: opts.h_initial,
             max_steps: opts.max_steps,
@@ -278,7 +310,12 @@ impl<S: OdeSystem, E: EventFunctions> Radau5<S, E> {
         self.tracker.events()
     }
 
-    fn restart(&mut self) -> Result<()> {
+    /// The model's workspace, for reuse by another solve.
+    pub fn into_workspace(self) -> S::Workspace {
+        self.ws
+    }
+
+    fn restart(&mut self) -> Result<(), S::Error> {
         self.finished = false;
         self.t_prev = self.t;
         self.t_dense = self.t;
@@ -301,36 +338,34 @@ impl<S: OdeSystem, E: EventFunctions> Radau5<S, E> {
         self.h = match self.h_initial {
             Some(h) => h,
             None => {
-                let h = initial_step(
+                self.stats.rhs_evals += 1;
+                initial_step(
                     &self.sys,
+                    &mut self.ws,
                     self.t,
                     &self.x,
                     &self.f0,
                     3,
                     self.h_max.min(self.t_end - self.t),
-                    &self.tol,
+                    (self.rtol, &self.atol),
                     &mut self.x_stage,
                     &mut self.err_tmp,
-                );
-                self.stats.rhs_evals += 1;
-                h
+                )?
             }
         };
-        self.tracker.init(self.t, &self.x, &mut self.stats)
+        Ok(self.tracker.init(self.t, &self.x, &mut self.stats)?)
     }
 
-    fn eval_f0(&mut self) -> Result<()> {
-        self.sys.rhs(self.t, &self.x, &mut self.f0);
+    fn eval_f0(&mut self) -> Result<(), S::Error> {
         self.stats.rhs_evals += 1;
-        if self.f0.iter().any(|v| !v.is_finite()) {
-            return Err(Error::NonFiniteState { t: self.t });
-        }
+        self.sys.rhs(self.t, &self.x, &mut self.f0, &mut self.ws)?;
+        check_finite_state("right-hand side", self.t, &self.f0)?;
         Ok(())
     }
 
     fn update_scal(&mut self) {
-        for (s, x) in self.scal.iter_mut().zip(&self.x) {
-            *s = self.tol.atol + self.tol.rtol * x.abs();
+        for ((s, x), a) in self.scal.iter_mut().zip(&self.x).zip(&self.atol) {
+            *s = a + self.rtol * x.abs();
         }
     }
 
@@ -400,7 +435,7 @@ impl<S: OdeSystem, E: EventFunctions> Radau5<S, E> {
     }
 
     /// Simplified Newton iteration for the stage increments at step size `h`.
-    fn newton(&mut self, h: f64) -> Newton {
+    fn newton(&mut self, h: f64) -> Result<Newton, S::Error> {
         let n = self.x.len();
         let t = self.t;
         let fac1 = U1 / h;
@@ -414,17 +449,18 @@ impl<S: OdeSystem, E: EventFunctions> Radau5<S, E> {
         // Newton corrections Δw, and finally rebuilds z = T w.
         loop {
             if newt >= RADAU5_MAX_NEWTON {
-                return Newton::Failed(0.5);
+                return Ok(Newton::Failed(0.5));
             }
             for (k, c) in [C1, C2, 1.0].into_iter().enumerate() {
                 for i in 0..n {
                     self.x_stage[i] = self.x[i] + self.z[k][i];
                 }
-                self.sys.rhs(t + c * h, &self.x_stage, &mut self.z[k]);
+                self.stats.rhs_evals += 1;
+                self.sys
+                    .rhs(t + c * h, &self.x_stage, &mut self.z[k], &mut self.ws)?;
             }
-            self.stats.rhs_evals += 3;
             if self.z.iter().any(|v| v.iter().any(|x| !x.is_finite())) {
-                return Newton::NonFinite;
+                return Ok(Newton::NonFinite);
             }
             // Transformed right-hand sides and the two linear solves.
             for i in 0..n {
@@ -447,7 +483,7 @@ impl<S: OdeSystem, E: EventFunctions> Radau5<S, E> {
             newt += 1;
             let dyno = self.norm(&[&self.z[0], &self.z[1], &self.z[2]]);
             if !dyno.is_finite() {
-                return Newton::NonFinite;
+                return Ok(Newton::NonFinite);
             }
             if newt > 1 && newt < RADAU5_MAX_NEWTON {
                 let thq = dyno / dyno_old;
@@ -463,12 +499,12 @@ impl<S: OdeSystem, E: EventFunctions> Radau5<S, E> {
                     let dyth = self.faccon * dyno * self.theta.powi(remaining) / self.fnewt;
                     if dyth >= 1.0 {
                         let qnewt = dyth.clamp(1e-4, 20.0);
-                        return Newton::Failed(
+                        return Ok(Newton::Failed(
                             0.8 * qnewt.powf(-1.0 / (4.0 + f64::from(remaining))),
-                        );
+                        ));
                     }
                 } else {
-                    return Newton::Failed(0.5);
+                    return Ok(Newton::Failed(0.5));
                 }
             }
             dyno_old = dyno.max(f64::EPSILON);
@@ -482,13 +518,14 @@ impl<S: OdeSystem, E: EventFunctions> Radau5<S, E> {
                 self.z[2][i] = T31 * w1 + w2;
             }
             if self.faccon * dyno <= self.fnewt {
-                return Newton::Converged;
+                return Ok(Newton::Converged);
             }
         }
     }
 
-    /// Embedded error estimate (Hairer's ESTRAD); `None` if a filtering evaluation is not finite.
-    fn error_estimate(&mut self, h: f64, filter: bool) -> Option<f64> {
+    /// Embedded error estimate (Hairer's ESTRAD); `Ok(None)` if a filtering evaluation is not
+    /// finite.
+    fn error_estimate(&mut self, h: f64, filter: bool) -> Result<Option<f64>, S::Error> {
         let n = self.x.len();
         let (hee1, hee2, hee3) = (DD1 / h, DD2 / h, DD3 / h);
         for i in 0..n {
@@ -502,10 +539,11 @@ impl<S: OdeSystem, E: EventFunctions> Radau5<S, E> {
             for i in 0..n {
                 self.x_stage[i] = self.x[i] + self.err_vec[i];
             }
-            self.sys.rhs(self.t, &self.x_stage, &mut self.err_vec);
             self.stats.rhs_evals += 1;
+            self.sys
+                .rhs(self.t, &self.x_stage, &mut self.err_vec, &mut self.ws)?;
             if self.err_vec.iter().any(|v| !v.is_finite()) {
-                return None;
+                return Ok(None);
             }
             for i in 0..n {
                 self.err_vec[i] += self.err_tmp[i];
@@ -513,7 +551,23 @@ impl<S: OdeSystem, E: EventFunctions> Radau5<S, E> {
             self.e1.solve(&mut self.err_vec);
             err = self.norm(&[&self.err_vec]).max(1e-10);
         }
-        err.is_finite().then_some(err)
+        Ok(err.is_finite().then_some(err))
+    }
+}
+
+impl<S: OdeSystem, E: EventFunctions> Radau5<S, E> {
+    /// The error after too many trial steps with non-finite stages, naming the first
+    /// non-finite component of the stage values or the error estimate.
+    fn nonfinite_stage(&self, h: f64) -> S::Error {
+        let n = self.x.len().max(1);
+        let mut all = self.z.iter().flatten().chain(&self.err_vec);
+        let index = all.position(|v| !v.is_finite()).unwrap_or(0) % n;
+        Error::NonFiniteState {
+            what: "trial stage",
+            index,
+            t: self.t + h,
+        }
+        .into()
     }
 }
 
@@ -526,6 +580,8 @@ fn dense_eval(cont: &[Vec<f64>; 4], t_dense: f64, h: f64, t: f64, out: &mut [f64
 }
 
 impl<S: OdeSystem, E: EventFunctions> Stepper for Radau5<S, E> {
+    type Error = S::Error;
+
     fn t(&self) -> f64 {
         self.t
     }
@@ -538,13 +594,13 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Radau5<S, E> {
         self.t_end
     }
 
-    fn set_t_end(&mut self, t_end: f64) -> Result<()> {
+    fn set_t_end(&mut self, t_end: f64) -> Result<(), S::Error> {
         self.t_end = checked_t_end(self.t, t_end)?;
         self.finished = false;
         Ok(())
     }
 
-    fn step(&mut self) -> Result<StepOutcome> {
+    fn step(&mut self) -> Result<StepOutcome, S::Error> {
         if self.finished {
             return Ok(StepOutcome::ReachedEnd);
         }
@@ -557,11 +613,11 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Radau5<S, E> {
                 begin_attempt(&self.stats, self.max_steps, self.t, self.t_end, h)?;
             h = h_clipped;
             if self.need_jac {
-                self.sys.jacobian(self.t, &self.x, &mut self.jac);
                 self.stats.jac_evals += 1;
-                if self.jac.iter().any(|v| !v.is_finite()) {
-                    return Err(Error::NonFiniteState { t: self.t });
-                }
+                self.sys
+                    .jacobian(self.t, &self.x, &mut self.jac, &mut self.ws)?;
+                // Column-major storage: entry k is (row k mod n, column k div n).
+                check_finite_state("Jacobian", self.t, self.jac.as_slice())?;
                 self.need_jac = false;
                 self.jac_current = true;
                 self.h_lu = f64::NAN; // the factors belong to the old Jacobian
@@ -569,7 +625,7 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Radau5<S, E> {
             if self.h_lu != h && !self.decompose(h) {
                 singular += 1;
                 if singular > MAX_SINGULAR {
-                    return Err(Error::SingularMatrix { t: self.t });
+                    return Err(Error::SingularMatrix { t: self.t }.into());
                 }
                 self.stats.rejected += 1;
                 h *= 0.5;
@@ -578,7 +634,7 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Radau5<S, E> {
             }
             self.newton_start(h);
             let newt_before = self.stats.newton_iterations;
-            match self.newton(h) {
+            match self.newton(h)? {
                 Newton::Converged => {}
                 Newton::Failed(factor) => {
                     self.stats.rejected += 1;
@@ -591,7 +647,7 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Radau5<S, E> {
                     nonfinite += 1;
                     self.stats.rejected += 1;
                     if nonfinite > MAX_NONFINITE_RETRIES {
-                        return Err(Error::NonFiniteState { t: self.t + h });
+                        return Err(self.nonfinite_stage(h));
                     }
                     h *= 0.1;
                     reject = true;
@@ -600,11 +656,11 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Radau5<S, E> {
                 }
             }
             let newt = self.stats.newton_iterations - newt_before;
-            let Some(err) = self.error_estimate(h, self.first || reject) else {
+            let Some(err) = self.error_estimate(h, self.first || reject)? else {
                 nonfinite += 1;
                 self.stats.rejected += 1;
                 if nonfinite > MAX_NONFINITE_RETRIES {
-                    return Err(Error::NonFiniteState { t: self.t + h });
+                    return Err(self.nonfinite_stage(h));
                 }
                 h *= 0.1;
                 reject = true;
@@ -695,12 +751,8 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Radau5<S, E> {
         Ok(StepOutcome::Step)
     }
 
-    fn reset(&mut self, t: f64, x: &[f64]) -> Result<()> {
-        assert_eq!(
-            x.len(),
-            self.x.len(),
-            "state length must equal the system dimension"
-        );
+    fn reset(&mut self, t: f64, x: &[f64]) -> Result<(), S::Error> {
+        check_len("x", x.len(), self.x.len())?;
         check_start(t, x, self.t_end)?;
         self.t = t;
         self.x.copy_from_slice(x);

@@ -1,10 +1,10 @@
 //! Whole-interval driver: [`solve`] and [`Solution`].
 
 use super::{
-    Dopri5, EventFunctions, EventHit, Method, OdeSystem, Radau5, Record, SolverOptions,
+    Dopri5, EventFunctions, EventHit, Method, OdeSystem, Radau5, Record, Rk4, SolverOptions,
     SolverStats, StepOutcome, Stepper, StopReason,
 };
-use crate::{Error, Result};
+use crate::Error;
 
 /// A recorded trajectory with its events and stop reason.
 #[derive(Clone, Debug, PartialEq)]
@@ -65,15 +65,14 @@ impl Solution {
 
 /// Integrate `sys` from `(t0, x0)` to `t_end` (s), stopping at the first terminal event.
 ///
-/// `sys` and `events` are borrowed; use the steppers ([`Dopri5`], [`Radau5`]) directly for
-/// hybrid systems with reset maps, or [`solve_stepper`] to drive one to its end.
+/// `sys` and `events` are borrowed; use the steppers ([`Dopri5`], [`Radau5`], [`Rk4`])
+/// directly for hybrid systems with reset maps, or [`solve_stepper`] to drive one to its end.
+/// Errors are the model's type ([`OdeSystem::Error`]); the solver's own errors convert into it.
 ///
 /// # Errors
-/// Invalid options or start values (see [`Dopri5::new`]); [`Error::OutOfRange`] if a
+/// Invalid options or start values (see [`Dopri5::new`]; [`Error::MissingOption`] for
+/// [`Method::Rk4`] without [`SolverOptions::fixed_step`]); [`Error::OutOfRange`] if a
 /// [`Record::Times`] entry is outside `[t0, t_end]`; any error of [`Stepper::step`].
-///
-/// # Panics
-/// If `x0.len() != sys.dim()`.
 ///
 /// # Examples
 /// ```
@@ -88,7 +87,6 @@ impl Solution {
 /// }
 /// # Ok::<(), phs_core::Error>(())
 /// ```
-#[track_caller]
 pub fn solve<S: OdeSystem, E: EventFunctions>(
     method: Method,
     sys: &S,
@@ -97,7 +95,7 @@ pub fn solve<S: OdeSystem, E: EventFunctions>(
     t_end: f64,
     events: &E,
     opts: &SolverOptions,
-) -> Result<Solution> {
+) -> Result<Solution, S::Error> {
     if let Record::Times(ts) = &opts.record {
         for &t in ts {
             if !(t0..=t_end).contains(&t) {
@@ -106,7 +104,8 @@ pub fn solve<S: OdeSystem, E: EventFunctions>(
                     value: t,
                     min: t0,
                     max: t_end,
-                });
+                }
+                .into());
             }
         }
     }
@@ -119,6 +118,10 @@ pub fn solve<S: OdeSystem, E: EventFunctions>(
             let mut s = Radau5::new(sys, events, t0, x0, t_end, opts)?;
             solve_stepper(&mut s, &opts.record)
         }
+        Method::Rk4 => {
+            let mut s = Rk4::new(sys, events, t0, x0, t_end, opts)?;
+            solve_stepper(&mut s, &opts.record)
+        }
     }
 }
 
@@ -127,7 +130,10 @@ pub fn solve<S: OdeSystem, E: EventFunctions>(
 ///
 /// # Errors
 /// Any error of [`Stepper::step`].
-pub fn solve_stepper<St: Stepper + ?Sized>(stepper: &mut St, record: &Record) -> Result<Solution> {
+pub fn solve_stepper<St: Stepper + ?Sized>(
+    stepper: &mut St,
+    record: &Record,
+) -> Result<Solution, St::Error> {
     let n = stepper.x().len();
     let mut sol = Solution {
         t: Vec::new(),
