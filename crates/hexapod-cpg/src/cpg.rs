@@ -418,8 +418,9 @@ impl Cpg {
     #[track_caller]
     pub fn oscillators(&self, t: f64, x: &[f64]) -> [OscillatorOutput; LEG_COUNT] {
         assert_eq!(x.len(), self.dim(), "CPG state length");
+        let _ = t; // autonomous
         let mut dx = vec![0.0; self.dim()];
-        self.rhs(t, x, &mut dx);
+        self.rates(x, &mut dx);
         self.oscillators_with_rate(x, &dx)
     }
 
@@ -637,11 +638,25 @@ pub(crate) fn check_increasing(name: &'static str, v: &[f64]) -> Result<()> {
 }
 
 impl OdeSystem for Cpg {
+    type Workspace = ();
+    type Error = Error;
+
     fn dim(&self) -> usize {
         self.osc_dim() + 2
     }
 
-    fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
+    fn workspace(&self) {}
+
+    fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64], _ws: &mut ()) -> Result<()> {
+        self.rates(x, dx);
+        Ok(())
+    }
+}
+
+impl Cpg {
+    /// The state rates `dx = f(x)` (autonomous, infallible: every state of the right length
+    /// has finite rates when the parameters are valid).
+    pub(crate) fn rates(&self, x: &[f64], dx: &mut [f64]) {
         let n = LEG_COUNT;
         let k = self.frequency_index();
         let (nu, beta) = (x[k], x[k + 1]);

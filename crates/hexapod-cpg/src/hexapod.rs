@@ -14,7 +14,7 @@ use crate::cpg::{Cpg, CpgCommand, CpgParams, HipMap, HipTarget, MAX_CPG_DIM, Osc
 use crate::error::{in_range, non_negative, positive};
 use crate::gait::{LEG_COUNT, Leg};
 use crate::multibody::{
-    Base, Body, JointKind, JointSpring, Multibody, RhsScratch, RigidInertia, with_rhs_scratch,
+    Base, Body, DynamicsWorkspace, JointKind, JointSpring, Multibody, RigidInertia,
 };
 use crate::{Error, Result};
 
@@ -590,7 +590,8 @@ impl Hexapod {
         let cx = &x[self.cpg_state_range()];
         let mut dx = [0.0; MAX_CPG_DIM];
         let dx = &mut dx[..cx.len()];
-        self.cpg.rhs(t, cx, dx);
+        let _ = t; // the CPG is autonomous
+        self.cpg.rates(cx, dx);
         self.map.targets(&self.cpg, cx, dx)
     }
 
@@ -658,7 +659,7 @@ impl Hexapod {
     pub fn forces(&self, t: f64, x: &[f64]) -> Result<HexapodForces> {
         self.multibody_state(x)?;
         let mut dx = vec![0.0; x.len()];
-        let mut scratch = RhsScratch::default();
+        let mut scratch = self.mb.workspace();
         let ev = self.evaluate(t, x, &mut dx, &mut scratch);
         Ok(HexapodForces {
             servo: ev.servo,
@@ -783,7 +784,7 @@ impl Hexapod {
     /// Everything the right-hand side and the diagnostics need at one state, computed in the
     /// buffers of `scratch` (kinematics left in `scratch.kin`; nothing is allocated once the
     /// buffers have grown to the model's size).
-    fn evaluate(&self, t: f64, x: &[f64], dx: &mut [f64], scratch: &mut RhsScratch) -> Eval {
+    fn evaluate(&self, _t: f64, x: &[f64], dx: &mut [f64], scratch: &mut DynamicsWorkspace) -> Eval {
         let (nq, v_end, c_end, _) = self.offsets();
         let (pos, rest) = x.split_at(nq);
         let (vel, rest) = rest.split_at(v_end - nq);
@@ -793,12 +794,18 @@ impl Hexapod {
         // CPG and hip targets
         {
             let (_, d_rest) = dx.split_at_mut(v_end);
-            self.cpg.rhs(t, cpg_x, &mut d_rest[..c_end - v_end]);
+            self.cpg.rates(cpg_x, &mut d_rest[..c_end - v_end]);
         }
         let targets = self.map.targets(&self.cpg, cpg_x, &dx[v_end..c_end]);
         // joint torques
         scratch.prepare(n);
-        let RhsScratch { kin, tau, f_ext } = scratch;
+        let DynamicsWorkspace {
+            kin,
+            tau,
+            f_ext,
+            aba,
+            ..
+        } = scratch;
         self.mb.passive_torques(pos, vel, tau);
         let s = &self.params.servo;
         let mut p_act = 0.0;
@@ -865,7 +872,7 @@ impl Hexapod {
             let (dpos, d_rest) = dx.split_at_mut(nq);
             self.mb.position_rate(pos, vel, dpos);
             self.mb
-                .forward_dynamics_with(kin, pos, vel, tau, f_ext, &mut d_rest[..v_end - nq]);
+                .articulated_body(aba, kin, pos, vel, tau, f_ext, &mut d_rest[..v_end - nq]);
         }
         let l = &mut dx[c_end..];
         l[0] = p_act_pos;
@@ -887,7 +894,7 @@ impl Hexapod {
     /// The energy ledger at state `x` (time `t`).
     pub fn ledger(&self, t: f64, x: &[f64]) -> Ledger {
         let mut dx = vec![0.0; x.len()];
-        let mut scratch = RhsScratch::default();
+        let mut scratch = self.mb.workspace();
         let ev = self.evaluate(t, x, &mut dx, &mut scratch);
         let (nq, _, c_end, _) = self.offsets();
         let l = &x[c_end..];
@@ -911,7 +918,7 @@ impl Hexapod {
     /// One recorded sample at state `x`.
     fn sample(&self, t: f64, x: &[f64]) -> Sample {
         let mut dx = vec![0.0; x.len()];
-        let mut scratch = RhsScratch::default();
+        let mut scratch = self.mb.workspace();
         let ev = self.evaluate(t, x, &mut dx, &mut scratch);
         let pose = scratch.kin.pose[0];
         let r = pose.rotation.to_rotation_matrix();
@@ -1036,14 +1043,20 @@ struct Eval {
 }
 
 impl OdeSystem for Hexapod {
+    type Workspace = DynamicsWorkspace;
+    type Error = Error;
+
     fn dim(&self) -> usize {
         self.offsets().3
     }
 
-    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
-        with_rhs_scratch(|scratch| {
-            self.evaluate(t, x, dx, scratch);
-        });
+    fn workspace(&self) -> DynamicsWorkspace {
+        self.mb.workspace()
+    }
+
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64], ws: &mut DynamicsWorkspace) -> Result<()> {
+        self.evaluate(t, x, dx, ws);
+        Ok(())
     }
 }
 

@@ -1,7 +1,6 @@
 //! Reduced-coordinate rigid multibody dynamics: a tree of 1-DOF joints on a fixed or floating
 //! base, solved by Featherstone's articulated-body algorithm (see [`Multibody`]).
 
-use std::cell::RefCell;
 
 use nalgebra::{
     Isometry3, Matrix3, Matrix6, Point3, Quaternion, SymmetricEigen, Translation3, Unit,
@@ -285,8 +284,8 @@ pub enum Base {
 /// As an [`OdeSystem`] the model is passive: joint springs and dampers, gravity, no contact.
 ///
 /// Allocation: [`Multibody::forward_dynamics_with`] and the [`OdeSystem`] right-hand side run
-/// on per-thread scratch buffers (grown on first use, reused after) and allocate nothing per
-/// call; [`Multibody::kinematics`] and [`Multibody::forward_dynamics`] return a new
+/// in a caller-owned [`DynamicsWorkspace`] (the solvers create one per integration; grown on
+/// first use, reused after) and allocate nothing per call; [`Multibody::kinematics`] and [`Multibody::forward_dynamics`] return a new
 /// [`Kinematics`] (use [`Multibody::kinematics_into`] with a kept one in a hot loop).
 ///
 /// Joint-space API (size-checked, typed errors): [`Multibody::mass_matrix`] (CRBA),
@@ -643,18 +642,21 @@ impl Multibody {
         acc: &mut [f64],
     ) -> Kinematics {
         let kin = self.kinematics(pos, vel);
-        self.forward_dynamics_with(&kin, pos, vel, tau, f_ext, acc);
+        self.forward_dynamics_with(&mut self.workspace(), &kin, pos, vel, tau, f_ext, acc);
         kin
     }
 
     /// As [`Multibody::forward_dynamics`] with the kinematics of `(pos, vel)` already computed
-    /// (by [`Multibody::kinematics`]).
+    /// (by [`Multibody::kinematics`]) and the articulated-body scratch of a caller-owned
+    /// workspace ([`Multibody::workspace`]; it allocates nothing once it has the model's size).
     ///
     /// # Panics
     /// On wrong slice lengths.
     #[track_caller]
+    #[allow(clippy::too_many_arguments)]
     pub fn forward_dynamics_with(
         &self,
+        ws: &mut DynamicsWorkspace,
         kin: &Kinematics,
         pos: &[f64],
         vel: &[f64],
@@ -666,19 +668,14 @@ impl Multibody {
         assert_eq!(tau.len(), n, "tau length");
         assert_eq!(f_ext.len(), n + 1, "f_ext length");
         assert_eq!(acc.len(), self.nv(), "acc length");
-        ABA_SCRATCH.with(|cell| match cell.try_borrow_mut() {
-            Ok(mut scratch) => self.articulated_body(&mut scratch, kin, pos, vel, tau, f_ext, acc),
-            // re-entered on this thread (not done by this crate): a fresh scratch
-            Err(_) => {
-                self.articulated_body(&mut AbaScratch::default(), kin, pos, vel, tau, f_ext, acc)
-            }
-        });
+        self.articulated_body(&mut ws.aba, kin, pos, vel, tau, f_ext, acc);
     }
 
     /// The three passes of the articulated-body algorithm (Featherstone 2008, Table 7.1) in
     /// the preallocated scratch `s` (cleared and refilled; no allocation once it has grown to
     /// n + 1 bodies).
-    fn articulated_body(
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn articulated_body(
         &self,
         s: &mut AbaScratch,
         kin: &Kinematics,
@@ -808,30 +805,44 @@ impl Multibody {
 }
 
 impl OdeSystem for Multibody {
+    type Workspace = DynamicsWorkspace;
+    type Error = Error;
+
     fn dim(&self) -> usize {
         self.nq() + self.nv()
     }
 
-    fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
+    fn workspace(&self) -> DynamicsWorkspace {
+        Multibody::workspace(self)
+    }
+
+    fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64], ws: &mut DynamicsWorkspace) -> Result<()> {
         let (pos, vel) = x.split_at(self.nq());
         let (dpos, dvel) = dx.split_at_mut(self.nq());
         self.position_rate(pos, vel, dpos);
-        with_rhs_scratch(|s| {
-            s.prepare(self.joint_count());
-            self.passive_torques(pos, vel, &mut s.tau);
-            self.kinematics_into(pos, vel, &mut s.kin);
-            self.forward_dynamics_with(&s.kin, pos, vel, &s.tau, &s.f_ext, dvel);
-        });
+        ws.prepare(self.joint_count());
+        self.passive_torques(pos, vel, &mut ws.tau);
+        self.kinematics_into(pos, vel, &mut ws.kin);
+        let DynamicsWorkspace {
+            kin,
+            tau,
+            f_ext,
+            aba,
+            ..
+        } = ws;
+        self.articulated_body(aba, kin, pos, vel, tau, f_ext, dvel);
+        Ok(())
     }
 }
 
 /// Scratch of the articulated-body algorithm: spatial transforms, articulated inertias and
 /// bias forces, velocity-product terms and the joint-space quantities `U`, `D`, `u`, and the
-/// body accelerations (index 0 = base). One per thread ([`ABA_SCRATCH`]), grown on first
-/// use, reused after: the forward dynamics allocates nothing per call. The arithmetic is the
-/// same whatever the scratch held before, so results are bitwise the same on every thread.
+/// body accelerations (index 0 = base). Part of the caller-owned [`DynamicsWorkspace`], grown
+/// on first use, reused after: the forward dynamics allocates nothing per call. The arithmetic
+/// is the same whatever the scratch held before, so results are bitwise the same whichever
+/// workspace is used.
 #[derive(Clone, Debug, Default)]
-struct AbaScratch {
+pub(crate) struct AbaScratch {
     xm: Vec<Matrix6<f64>>,
     ia: Vec<Matrix6<f64>>,
     pa: Vec<Vector6<f64>>,
@@ -840,43 +851,6 @@ struct AbaScratch {
     d: Vec<f64>,
     u: Vec<f64>,
     a: Vec<Vector6<f64>>,
-}
-
-thread_local! {
-    /// The per-thread scratch of [`Multibody::forward_dynamics_with`].
-    static ABA_SCRATCH: RefCell<AbaScratch> = RefCell::new(AbaScratch::default());
-    /// The per-thread scratch of the right-hand sides ([`with_rhs_scratch`]).
-    static RHS_SCRATCH: RefCell<RhsScratch> = RefCell::new(RhsScratch::default());
-}
-
-/// Buffers of a right-hand side evaluation: kinematics, joint forces and external wrenches.
-#[derive(Clone, Debug, Default)]
-pub(crate) struct RhsScratch {
-    /// Poses and twists of the bodies.
-    pub(crate) kin: Kinematics,
-    /// Joint forces (length n).
-    pub(crate) tau: Vec<f64>,
-    /// External body wrenches (length n + 1), zeroed by [`RhsScratch::prepare`].
-    pub(crate) f_ext: Vec<Vector6<f64>>,
-}
-
-impl RhsScratch {
-    /// Size the buffers for n joints: `tau` of length n (values left for the caller to
-    /// overwrite), `f_ext` of length n + 1 set to zero.
-    pub(crate) fn prepare(&mut self, n: usize) {
-        self.tau.resize(n, 0.0);
-        self.f_ext.clear();
-        self.f_ext.resize(n + 1, Vector6::zeros());
-    }
-}
-
-/// Run `f` with this thread's right-hand-side scratch (a fresh one if it is already in use,
-/// i.e. on re-entry).
-pub(crate) fn with_rhs_scratch<R>(f: impl FnOnce(&mut RhsScratch) -> R) -> R {
-    RHS_SCRATCH.with(|cell| match cell.try_borrow_mut() {
-        Ok(mut s) => f(&mut s),
-        Err(_) => f(&mut RhsScratch::default()),
-    })
 }
 
 /// `[a]`: the cross-product matrix.

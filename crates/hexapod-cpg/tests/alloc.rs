@@ -1,6 +1,6 @@
 //! No heap allocation in the hot loop: the right-hand sides of the hexapod (every concept,
-//! both oscillator models), of a bare [`Multibody`] and the articulated-body algorithm run on
-//! preallocated per-thread scratch. Counted with dhat's global allocator in testing mode (a
+//! both oscillator models), of a bare [`Multibody`] and the articulated-body algorithm run in
+//! caller-owned workspaces, grown once by a warm-up evaluation. Counted with dhat's global allocator in testing mode (a
 //! hand-written counting allocator needs `unsafe`, which the workspace forbids); dhat allows
 //! one profiler at a time, hence one check in this file. The file runs without the libtest
 //! harness (`harness = false` in Cargo.toml): dhat counts the allocations of every thread, and
@@ -86,19 +86,21 @@ fn hot_loop_does_not_allocate() {
     let tau = vec![0.1; n];
     let f_ext = vec![Vector6::new(0.0, 0.0, 0.0, 1.0, 0.0, 2.0); n + 1];
     let mut acc = vec![0.0; nv];
-    // warm-up: the per-thread scratch grows to the largest model once
-    for (hex, x, dx) in &mut systems {
-        hex.rhs(0.0, x, dx);
+    // one caller-owned workspace per model, grown by a warm-up evaluation
+    let mut workspaces: Vec<_> = systems.iter().map(|(hex, _, _)| hex.workspace()).collect();
+    for ((hex, x, dx), ws) in systems.iter_mut().zip(&mut workspaces) {
+        hex.rhs(0.0, x, dx, ws).unwrap();
     }
-    mb.rhs(0.0, &xm, &mut dxm);
+    let mut wsm = mb.workspace();
+    mb.rhs(0.0, &xm, &mut dxm, &mut wsm).unwrap();
 
     let _profiler = dhat::Profiler::builder().testing().build();
     let before = dhat::HeapStats::get();
     let mut checksum = 0.0;
     for k in 0..EVALUATIONS {
         let t = 1e-3 * k as f64;
-        for (hex, x, dx) in &mut systems {
-            hex.rhs(t, x, dx);
+        for ((hex, x, dx), ws) in systems.iter_mut().zip(&mut workspaces) {
+            hex.rhs(t, x, dx, ws).unwrap();
             let _ = hex.hip_targets(t, x);
             checksum += dx.iter().sum::<f64>();
             // move along the flow so that the evaluations see different states
@@ -106,8 +108,8 @@ fn hot_loop_does_not_allocate() {
                 *xi += 1e-6 * di;
             }
         }
-        mb.rhs(t, &xm, &mut dxm);
-        mb.forward_dynamics_with(&kin, &xm[..nq], &xm[nq..], &tau, &f_ext, &mut acc);
+        mb.rhs(t, &xm, &mut dxm, &mut wsm).unwrap();
+        mb.forward_dynamics_with(&mut wsm, &kin, &xm[..nq], &xm[nq..], &tau, &f_ext, &mut acc);
         checksum += dxm.iter().sum::<f64>() + acc.iter().sum::<f64>();
     }
     let after = dhat::HeapStats::get();

@@ -216,7 +216,7 @@ fn online_changes_of_frequency_amplitude_and_gait_are_smooth() {
                     .map_or(c0, |s| s.1);
                 let net = cpg.with_command(active).unwrap();
                 let mut dx = vec![0.0; net.dim()];
-                net.rhs(times[k], x, &mut dx);
+                net.rhs(times[k], x, &mut dx, &mut ()).unwrap();
                 let h = map.targets(&net, x, &dx);
                 let q: [f64; 2 * LEG_COUNT] = std::array::from_fn(|j| {
                     if j < LEG_COUNT {

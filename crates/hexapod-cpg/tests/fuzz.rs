@@ -209,7 +209,7 @@ proptest! {
         }
         if let Ok(net) = cpg.with_command(cmd2) {
             let mut dx = vec![0.0; net.dim()];
-            net.rhs(0.0, &x0, &mut dx);
+            net.rhs(0.0, &x0, &mut dx, &mut ()).unwrap();
             let _ = map.targets(&net, &x0, &dx);
         }
     }
@@ -280,7 +280,8 @@ proptest! {
             let mut acc = vec![0.0; nv];
             let f_ext = vec![Vector6::zeros(); mb.joint_count() + 1];
             let tau = vec![q; mb.joint_count()];
-            mb.forward_dynamics_with(&kin, &x0[..nq], &x0[nq..], &tau, &f_ext, &mut acc);
+            let mut ws = mb.workspace();
+            mb.forward_dynamics_with(&mut ws, &kin, &x0[..nq], &x0[nq..], &tau, &f_ext, &mut acc);
             let opts = solver_opts().with_record(Record::Nothing);
             if let Ok(sol) = solve(Method::Dopri5, &mb, 0.0, &x0, 0.1, &NoEvents, &opts) {
                 prop_assert!(all_finite(sol.last_state()));

@@ -176,9 +176,9 @@ fn momentum_is_conserved_in_flight_with_the_cpg_running() {
     }
 }
 
-/// The right-hand sides run on per-thread scratch buffers: evaluating the same states on
-/// several threads at once, and after the scratch held a larger model, gives bitwise the same
-/// derivatives as one thread.
+/// The right-hand sides run in caller-owned workspaces: evaluating the same states on several
+/// threads at once, each with its own workspace, and with a workspace that held a larger
+/// model, gives bitwise the same derivatives as one thread with a fresh workspace.
 #[test]
 fn rhs_is_bitwise_identical_on_every_thread() {
     use phs_core::ode::OdeSystem;
@@ -193,23 +193,28 @@ fn rhs_is_bitwise_identical_on_every_thread() {
             x
         })
         .collect();
-    let eval = |hex: &Hexapod| -> Vec<Vec<u64>> {
+    let eval = |hex: &Hexapod, ws: &mut hexapod_cpg::DynamicsWorkspace| -> Vec<Vec<u64>> {
         states
             .iter()
             .map(|x| {
                 let mut dx = vec![0.0; hex.dim()];
-                hex.rhs(0.0, x, &mut dx);
+                hex.rhs(0.0, x, &mut dx, ws).unwrap();
                 dx.iter().map(|v| v.to_bits()).collect()
             })
             .collect()
     };
-    let reference = eval(&small);
-    // grow this thread's scratch with the larger model, then evaluate the small one again
+    let reference = eval(&small, &mut small.workspace());
+    // a workspace grown by the larger model gives the same bits for the small one
+    let mut ws = large.workspace();
     let mut dx = vec![0.0; large.dim()];
-    large.rhs(0.0, &large.initial_state(0.0).unwrap(), &mut dx);
-    assert_eq!(eval(&small), reference);
+    large
+        .rhs(0.0, &large.initial_state(0.0).unwrap(), &mut dx, &mut ws)
+        .unwrap();
+    assert_eq!(eval(&small, &mut ws), reference);
     std::thread::scope(|s| {
-        let handles: Vec<_> = (0..3).map(|_| s.spawn(|| eval(&small))).collect();
+        let handles: Vec<_> = (0..3)
+            .map(|_| s.spawn(|| eval(&small, &mut small.workspace())))
+            .collect();
         for h in handles {
             assert_eq!(h.join().unwrap(), reference);
         }

@@ -509,7 +509,7 @@ fn hexapod_forces_reproduce_the_right_hand_side() {
         let f = hex.forces(t, &x).unwrap();
         let (pos, vel) = hex.multibody_state(&x).unwrap();
         let mut dx = vec![0.0; x.len()];
-        hex.rhs(t, &x, &mut dx);
+        hex.rhs(t, &x, &mut dx, &mut hex.workspace()).unwrap();
         let mut tau = vec![0.0; 6];
         tau.extend_from_slice(&f.joint);
         let acc = mb.accelerations(pos, vel, &tau, &f.body_wrenches).unwrap();

@@ -139,15 +139,27 @@ impl<N: Fn(f64) -> f64> StiffnessPort<N> {
 }
 
 impl<N: Fn(f64) -> f64> OdeSystem for StiffnessPort<N> {
+    type Workspace = ();
+    type Error = crate::Error;
     fn dim(&self) -> usize {
         3
     }
-    fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64]) {
+    fn workspace(&self) {}
+    /// # Errors
+    /// [`crate::Error::NonFinite`] if the modulus `n(t)` is not finite.
+    fn rhs(&self, t: f64, x: &[f64], dxdt: &mut [f64], _ws: &mut ()) -> Result<()> {
         let n = self.n(t);
+        if !n.is_finite() {
+            return Err(crate::Error::NonFinite {
+                name: "modulus n(t)",
+                value: n,
+            });
+        }
         let r_dot = x[1] / self.params.load_mass;
         let force = -n * self.params.spring_constant * x[0];
         dxdt[0] = n * r_dot;
         dxdt[1] = force;
         dxdt[2] = force * r_dot;
+        Ok(())
     }
 }

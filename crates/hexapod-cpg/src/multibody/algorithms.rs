@@ -9,7 +9,9 @@ use nalgebra::{
 };
 use screw_zmp::adjoint_matrix;
 
-use super::{Base, Body, Kinematics, Multibody, RigidInertia, cross_force, cross_motion};
+use super::{
+    AbaScratch, Base, Body, Kinematics, Multibody, RigidInertia, cross_force, cross_motion,
+};
 use crate::{Error, Result};
 
 /// In which frame a Jacobian's 6-vector (angular first) is expressed.
@@ -56,13 +58,28 @@ impl Energy {
 /// the workspace held before.
 #[derive(Clone, Debug, Default)]
 pub struct DynamicsWorkspace {
-    kin: Kinematics,
+    pub(crate) kin: Kinematics,
     xm: Vec<Matrix6<f64>>,
     ic: Vec<Matrix6<f64>>,
     a: Vec<Vector6<f64>>,
     f: Vec<Vector6<f64>>,
-    f_ext: Vec<Vector6<f64>>,
+    /// External body wrenches (length n + 1), zeroed by [`DynamicsWorkspace::prepare`].
+    pub(crate) f_ext: Vec<Vector6<f64>>,
     zero_vel: Vec<f64>,
+    /// Joint forces of a right-hand side (length n).
+    pub(crate) tau: Vec<f64>,
+    /// The articulated-body scratch.
+    pub(crate) aba: AbaScratch,
+}
+
+impl DynamicsWorkspace {
+    /// Size the right-hand-side buffers for n joints: `tau` of length n (values left for the
+    /// caller to overwrite), `f_ext` of length n + 1 set to zero.
+    pub(crate) fn prepare(&mut self, n: usize) {
+        self.tau.resize(n, 0.0);
+        self.f_ext.clear();
+        self.f_ext.resize(n + 1, Vector6::zeros());
+    }
 }
 
 fn check_len(name: &'static str, got: usize, expected: usize) -> Result<()> {
@@ -200,6 +217,8 @@ impl Multibody {
             f: Vec::with_capacity(n1),
             f_ext: Vec::with_capacity(n1),
             zero_vel: vec![0.0; self.nv()],
+            tau: Vec::with_capacity(self.joint_count()),
+            aba: AbaScratch::default(),
         }
     }
 
@@ -469,7 +488,8 @@ impl Multibody {
             ws.f_ext[0] += Vector6::from_column_slice(&tau[0..6]);
         }
         self.kinematics_into(pos, vel, &mut ws.kin);
-        self.forward_dynamics_with(&ws.kin, pos, vel, &tau[jv..], &ws.f_ext, acc);
+        let (kin, f_ext, aba) = (&ws.kin, &ws.f_ext, &mut ws.aba);
+        self.articulated_body(aba, kin, pos, vel, &tau[jv..], f_ext, acc);
         Ok(())
     }
 
