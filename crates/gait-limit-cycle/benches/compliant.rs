@@ -6,12 +6,13 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gait_limit_cycle::compliant::{
-    CompliantOptions, CompliantParams, CompliantWalker, Integrator, SectionCoords, converges,
-    find_cycle, seed_from_rigid,
+    CompliantOptions, CompliantParams, CompliantWalker, SectionCoords, converges, find_cycle,
+    seed_from_rigid,
 };
 use gait_limit_cycle::{
     CompassWalker, FixedPointOptions, StrideMap, StrideOptions, find_fixed_point,
 };
+use phs_core::ode::Method;
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -21,7 +22,7 @@ fn setup() -> (CompliantWalker, Vec<f64>) {
     let rmap = StrideMap::new(&rw, StrideOptions::default());
     let rigid = find_fixed_point(&rmap, &rw.seed(), &FixedPointOptions::default()).expect("rigid");
     let w = CompliantWalker::new(CompliantParams::report_d5_1(gamma).expect("valid"));
-    let opts = CompliantOptions::new(1e-12, 1e-12, Integrator::Radau5).expect("valid");
+    let opts = CompliantOptions::new(1e-12, 1e-12, Method::Radau5).expect("valid");
     let c = find_cycle(&w, &seed_from_rigid(&w, &rigid.z), 10, 1e-9, &opts).expect("cycle");
     (w, c.fixed_point.z)
 }
@@ -30,8 +31,8 @@ fn stride(c: &mut Criterion) {
     let (w, z) = setup();
     let start = SectionCoords { walker: &w }.lift(&z);
     for (name, integ) in [
-        ("compliant_stride_radau5_1e-10", Integrator::Radau5),
-        ("compliant_stride_dopri5_1e-10", Integrator::Dopri5),
+        ("compliant_stride_radau5_1e-10", Method::Radau5),
+        ("compliant_stride_dopri5_1e-10", Method::Dopri5),
     ] {
         let opts = CompliantOptions::new(1e-10, 1e-10, integ).expect("valid");
         c.bench_function(name, |b| {
@@ -39,7 +40,7 @@ fn stride(c: &mut Criterion) {
         });
     }
     // the stride with the variational equations (one stride-map Jacobian, 8 × 8)
-    let opts = CompliantOptions::new(1e-10, 1e-10, Integrator::Radau5).expect("valid");
+    let opts = CompliantOptions::new(1e-10, 1e-10, Method::Radau5).expect("valid");
     c.bench_function("compliant_stride_sensitivity_radau5_1e-10", |b| {
         b.iter(|| {
             w.stride_with_sensitivity(black_box(&start), &opts)
@@ -54,7 +55,7 @@ fn basin_cell(c: &mut Criterion) {
     let mut p = z.clone();
     p[1] *= 1.02;
     let start = coords.lift(&p);
-    let opts = CompliantOptions::new(1e-10, 1e-10, Integrator::Radau5).expect("valid");
+    let opts = CompliantOptions::new(1e-10, 1e-10, Method::Radau5).expect("valid");
     let centers = vec![z];
     c.bench_function("compliant_basin_cell", |b| {
         b.iter(|| converges(&w, black_box(&start), 0.0, &centers, 50, 1e-6, &opts).expect("cell"))

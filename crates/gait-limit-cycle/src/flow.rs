@@ -1,8 +1,6 @@
 //! Autonomous vector fields `ẋ = F(x)`, their variational equations, and thin drivers of the
 //! `phs-core` DOPRI5 integrator used by the limit-cycle and Poincaré tools.
 
-use std::cell::RefCell;
-
 use nalgebra::DMatrix;
 use phs_core::ode::{
     Dopri5, EventFunctions, NoEvents, OdeSystem, SolverOptions, StepOutcome, Stepper,
@@ -133,14 +131,19 @@ pub fn central_difference_jacobian(
 pub struct AsOde<'a, A: ?Sized>(pub &'a A);
 
 impl<A: Autonomous + ?Sized> OdeSystem for AsOde<'_, A> {
+    type Workspace = ();
+    type Error = crate::Error;
     fn dim(&self) -> usize {
         self.0.dim()
     }
-    fn rhs(&self, _t: f64, x: &[f64], dxdt: &mut [f64]) {
+    fn workspace(&self) {}
+    fn rhs(&self, _t: f64, x: &[f64], dxdt: &mut [f64], _ws: &mut ()) -> Result<()> {
         self.0.rhs(x, dxdt);
+        Ok(())
     }
-    fn jacobian(&self, _t: f64, x: &[f64], jac: &mut DMatrix<f64>) {
+    fn jacobian(&self, _t: f64, x: &[f64], jac: &mut DMatrix<f64>, _ws: &mut ()) -> Result<()> {
         self.0.jacobian(x, jac);
+        Ok(())
     }
 }
 
@@ -154,16 +157,11 @@ impl<A: Autonomous + ?Sized> OdeSystem for AsOde<'_, A> {
 #[derive(Debug)]
 pub(crate) struct Variational<'a, A: ?Sized> {
     pub(crate) sys: &'a A,
-    jac: RefCell<DMatrix<f64>>,
 }
 
 impl<'a, A: Autonomous + ?Sized> Variational<'a, A> {
     pub(crate) fn new(sys: &'a A) -> Self {
-        let n = sys.dim();
-        Self {
-            sys,
-            jac: RefCell::new(DMatrix::zeros(n, n)),
-        }
+        Self { sys }
     }
 
     /// `[x; vec I]`.
@@ -179,15 +177,21 @@ impl<'a, A: Autonomous + ?Sized> Variational<'a, A> {
 }
 
 impl<A: Autonomous + ?Sized> OdeSystem for Variational<'_, A> {
+    /// The Jacobian ∂F/∂x (n × n) at the current state.
+    type Workspace = DMatrix<f64>;
+    type Error = crate::Error;
     fn dim(&self) -> usize {
         let n = self.sys.dim();
         n + n * n
     }
-    fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
+    fn workspace(&self) -> DMatrix<f64> {
+        let n = self.sys.dim();
+        DMatrix::zeros(n, n)
+    }
+    fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64], jac: &mut DMatrix<f64>) -> Result<()> {
         let n = self.sys.dim();
         self.sys.rhs(&y[..n], &mut dy[..n]);
-        let mut jac = self.jac.borrow_mut();
-        self.sys.jacobian(&y[..n], &mut jac);
+        self.sys.jacobian(&y[..n], jac);
         for c in 0..n {
             for r in 0..n {
                 let mut s = 0.0;
@@ -197,6 +201,7 @@ impl<A: Autonomous + ?Sized> OdeSystem for Variational<'_, A> {
                 dy[n + c * n + r] = s;
             }
         }
+        Ok(())
     }
 }
 
@@ -222,14 +227,21 @@ pub(crate) fn flow_for<A: Autonomous + ?Sized>(
     }
 }
 
-fn run_to_end<S: OdeSystem>(sys: &S, y0: &[f64], t: f64, opts: &SolverOptions) -> Result<Vec<f64>> {
+fn run_to_end<S: OdeSystem<Error = crate::Error>>(
+    sys: &S,
+    y0: &[f64],
+    t: f64,
+    opts: &SolverOptions,
+) -> Result<Vec<f64>> {
     let mut s = Dopri5::new(sys, NoEvents, 0.0, y0, t, opts)?;
     while s.step()? != StepOutcome::ReachedEnd {}
     Ok(s.x().to_vec())
 }
 
 /// Drive `stepper` until a terminal event (`Some((index, t))`) or its end time (`None`).
-pub(crate) fn step_to_event<St: Stepper>(stepper: &mut St) -> Result<Option<(usize, f64)>> {
+pub(crate) fn step_to_event<St: Stepper + ?Sized>(
+    stepper: &mut St,
+) -> std::result::Result<Option<(usize, f64)>, St::Error> {
     loop {
         match stepper.step()? {
             StepOutcome::Step => {}

@@ -236,7 +236,7 @@ pub fn simulate_stride<H: HybridSystem + ?Sized>(
     }
 }
 
-fn finish<H: HybridSystem + ?Sized, S: OdeSystem, E: EventFunctions>(
+fn finish<H: HybridSystem + ?Sized, S: OdeSystem<Error = crate::Error>, E: EventFunctions>(
     sys: &H,
     mut s: Dopri5<S, E>,
     n: usize,

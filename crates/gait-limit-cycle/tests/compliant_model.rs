@@ -3,13 +3,13 @@
 
 use gait_limit_cycle::compliant::{
     CompliantMap, CompliantOptions, CompliantOutcome, CompliantParams, CompliantWalker,
-    ContactSetup, DIM, HuntCrossley, Integrator, NQ, TangentialLaw, find_cycle, seed_from_rigid,
-    walk,
+    ContactSetup, DIM, HuntCrossley, NQ, TangentialLaw, find_cycle, seed_from_rigid, walk,
 };
 use gait_limit_cycle::{
     CompassWalker, FailureMode, FixedPointOptions, MapOutcome, PoincareMap, StrideMap,
     StrideOptions, find_fixed_point,
 };
+use phs_core::ode::Method;
 
 /// Static equilibrium: accelerations at the analytic penetration are round-off (N/kg scale
 /// 10 m/s², 1e-9 leaves room for the 6 × 6 Cholesky solve).
@@ -27,7 +27,7 @@ const FIXED_POINT_TOL: f64 = 1e-9;
 const STIFF_FIXED_POINT_TOL: f64 = 10.0 * FIXED_POINT_TOL;
 
 fn opts() -> CompliantOptions {
-    CompliantOptions::new(1e-12, 1e-12, Integrator::Radau5).unwrap()
+    CompliantOptions::new(1e-12, 1e-12, Method::Radau5).unwrap()
 }
 
 fn rigid_fixed_point(gamma: f64) -> Vec<f64> {
@@ -224,7 +224,7 @@ fn bad_parameters_are_typed_errors() {
         })
         .is_err()
     );
-    assert!(CompliantOptions::new(0.0, 1e-10, Integrator::Dopri5).is_err());
+    assert!(CompliantOptions::new(0.0, 1e-10, Method::Dopri5).is_err());
 }
 
 #[test]

@@ -8,6 +8,7 @@ use gait_limit_cycle::compliant::{
     CompliantParams, CompliantWalker, ContactSetup, DIM, NQ, TangentialLaw,
 };
 use nalgebra::DMatrix;
+use phs_core::ode::Method;
 use proptest::prelude::*;
 
 /// Central differences with step ε^{1/3}·max(|y|, 1) on entries up to ≈ 1e8 (contact stiffness
@@ -193,7 +194,7 @@ fn compare_with_fd(js: &DMatrix<f64>, jf: &DMatrix<f64>, steps: &[f64]) {
 #[test]
 fn stride_map_jacobian_by_sensitivities_matches_finite_differences() {
     use gait_limit_cycle::compliant::{
-        CompliantMap, CompliantOptions, Integrator, SectionCoords, find_cycle, seed_from_rigid,
+        CompliantMap, CompliantOptions, SectionCoords, find_cycle, seed_from_rigid,
     };
     use gait_limit_cycle::{
         CompassWalker, FixedPointOptions, MapOutcome, PoincareMap, StrideMap, StrideOptions,
@@ -206,7 +207,7 @@ fn stride_map_jacobian_by_sensitivities_matches_finite_differences() {
         .unwrap()
         .z;
     let w = CompliantWalker::new(CompliantParams::report_d5_1(gamma).unwrap());
-    let o = CompliantOptions::new(1e-12, 1e-12, Integrator::Radau5).unwrap();
+    let o = CompliantOptions::new(1e-12, 1e-12, Method::Radau5).unwrap();
     let c = find_cycle(&w, &seed_from_rigid(&w, &rigid), 10, 1e-9, &o).unwrap();
     let z = c.fixed_point.z.clone();
     let steps = SectionCoords { walker: &w }.fd_steps();

@@ -9,13 +9,14 @@
 //! between the foot centres misses the roll of the arc feet (≈ 2 r θ*, r/L ≈ 7 %).
 
 use gait_limit_cycle::compliant::{
-    CompliantOptions, CompliantOutcome, CompliantParams, CompliantWalker, Integrator,
-    SectionCoords, TangentialLaw, find_cycle, seed_from_rigid,
+    CompliantOptions, CompliantOutcome, CompliantParams, CompliantWalker, SectionCoords,
+    TangentialLaw, find_cycle, seed_from_rigid,
 };
 use gait_limit_cycle::{
     CompassWalker, FixedPointOptions, SectionChart, StrideMap, StrideOptions, StrideOutcome,
     find_fixed_point, simulate_stride,
 };
+use phs_core::ode::Method;
 
 /// Ledger and gravity work agree on a periodic gait to the fixed point's residual (≤ 1e-9 in
 /// the state) and the ledger quadrature (≈ 1e-10 of D_n on the cycle): 1e-6 relative.
@@ -33,7 +34,7 @@ const FP_TOL: f64 = 1e-9;
 const RADAU_COULOMB_MAX_STEPS: usize = 10_000;
 
 fn opts() -> CompliantOptions {
-    CompliantOptions::new(1e-12, 1e-12, Integrator::Radau5).unwrap()
+    CompliantOptions::new(1e-12, 1e-12, Method::Radau5).unwrap()
 }
 
 fn rigid_fixed_point(gamma: f64) -> gait_limit_cycle::FixedPoint {
@@ -145,7 +146,7 @@ fn rigid_speed_is_hip_advance_and_matches_the_impact_loss() {
 #[test]
 fn default_integrator_is_radau5_and_bounds_a_coulomb_stride() {
     let d = CompliantOptions::default();
-    assert_eq!(d.integrator, Integrator::Radau5);
+    assert_eq!(d.integrator, Method::Radau5);
     let gamma = 0.009;
     let p = CompliantParams::report_d5_1(gamma)
         .unwrap()
@@ -165,7 +166,7 @@ fn default_integrator_is_radau5_and_bounds_a_coulomb_stride() {
     // the stride is the cycle's: same duration to the tolerance difference (1e-10 vs 1e-12)
     assert!((s.duration - c.stride.duration).abs() < 1e-6);
     // why: the explicit method's step is bounded by the stiff friction law, not by accuracy
-    let explicit = CompliantOptions::new(1e-10, 1e-10, Integrator::Dopri5).unwrap();
+    let explicit = CompliantOptions::new(1e-10, 1e-10, Method::Dopri5).unwrap();
     let CompliantOutcome::Step(sx) = w.stride(&start, &explicit).unwrap() else {
         panic!("Dopri5 stride failed")
     };

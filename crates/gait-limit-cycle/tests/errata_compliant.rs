@@ -13,14 +13,15 @@
 //!    (sensitivity Jacobian confirmed by central differences of the stride map).
 
 use gait_limit_cycle::compliant::{
-    CompliantMap, CompliantOptions, CompliantParams, CompliantWalker, HuntCrossley, Integrator,
-    find_cycle, seed_from_rigid,
+    CompliantMap, CompliantOptions, CompliantParams, CompliantWalker, HuntCrossley, find_cycle,
+    seed_from_rigid,
 };
 use gait_limit_cycle::{
     CompassWalker, FixedPointOptions, MapOutcome, PoincareMap, StrideMap, StrideOptions,
     find_fixed_point, sorted_eigenvalues,
 };
 use nalgebra::DMatrix;
+use phs_core::ode::Method;
 
 // ---------------------------------------------------------------------------------------------
 // 1. Static penetration
@@ -176,7 +177,7 @@ fn period_one_cycle_at_0_018_is_unstable_on_the_compliant_ground() {
     )
     .unwrap();
     let w = CompliantWalker::new(CompliantParams::report_d5_1(gamma).unwrap());
-    let opts = CompliantOptions::new(1e-12, 1e-12, Integrator::Radau5).unwrap();
+    let opts = CompliantOptions::new(1e-12, 1e-12, Method::Radau5).unwrap();
     let c = find_cycle(&w, &seed_from_rigid(&w, &rigid.z), 10, 1e-9, &opts).unwrap();
     let lead = c.fixed_point.eigenvalues[0];
     assert!(lead.im.abs() < 1e-9 && lead.re < -1.0, "λ₁ = {lead}");

@@ -784,7 +784,13 @@ impl Hexapod {
     /// Everything the right-hand side and the diagnostics need at one state, computed in the
     /// buffers of `scratch` (kinematics left in `scratch.kin`; nothing is allocated once the
     /// buffers have grown to the model's size).
-    fn evaluate(&self, _t: f64, x: &[f64], dx: &mut [f64], scratch: &mut DynamicsWorkspace) -> Eval {
+    fn evaluate(
+        &self,
+        _t: f64,
+        x: &[f64],
+        dx: &mut [f64],
+        scratch: &mut DynamicsWorkspace,
+    ) -> Eval {
         let (nq, v_end, c_end, _) = self.offsets();
         let (pos, rest) = x.split_at(nq);
         let (vel, rest) = rest.split_at(v_end - nq);

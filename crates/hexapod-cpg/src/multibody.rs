@@ -1,7 +1,6 @@
 //! Reduced-coordinate rigid multibody dynamics: a tree of 1-DOF joints on a fixed or floating
 //! base, solved by Featherstone's articulated-body algorithm (see [`Multibody`]).
 
-
 use nalgebra::{
     Isometry3, Matrix3, Matrix6, Point3, Quaternion, SymmetricEigen, Translation3, Unit,
     UnitQuaternion, Vector3, Vector6,

@@ -133,6 +133,14 @@ pub enum Error {
         /// The method that needs it.
         method: &'static str,
     },
+    /// A solver entry point does not offer this integration method.
+    #[error("{by} does not support the method {method:?}")]
+    UnsupportedMethod {
+        /// The method asked for.
+        method: crate::ode::Method,
+        /// The entry point.
+        by: &'static str,
+    },
     /// A linear system in the solver is singular.
     #[error("singular iteration matrix at t = {t}")]
     SingularMatrix {

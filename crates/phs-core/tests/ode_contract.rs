@@ -170,13 +170,27 @@ fn non_finite_errors_name_what_and_which_component() {
             dx[1] = -x[1];
             Ok(())
         }
-        fn jacobian(&self, _t: f64, _x: &[f64], j: &mut DMatrix<f64>, _: &mut ()) -> Result<(), Error> {
+        fn jacobian(
+            &self,
+            _t: f64,
+            _x: &[f64],
+            j: &mut DMatrix<f64>,
+            _: &mut (),
+        ) -> Result<(), Error> {
             j.fill(0.0);
             j[(1, 0)] = f64::INFINITY;
             Ok(())
         }
     }
-    let r = solve(Method::Radau5, &BadJac, 0.0, &[1.0, 1.0], 1.0, &NoEvents, &opts);
+    let r = solve(
+        Method::Radau5,
+        &BadJac,
+        0.0,
+        &[1.0, 1.0],
+        1.0,
+        &NoEvents,
+        &opts,
+    );
     assert_eq!(
         r.unwrap_err(),
         Error::NonFiniteState {
@@ -209,10 +223,21 @@ fn rk4_has_order_four_and_exact_step_counts() {
         (sol.last_state()[0] - exact[0]).hypot(sol.last_state()[1] - exact[1])
     };
     let ratio = err(0.1) / err(0.05);
-    assert!((ratio / 16.0 - 1.0).abs() < ORDER_RATIO_TOL, "ratio {ratio}");
+    assert!(
+        (ratio / 16.0 - 1.0).abs() < ORDER_RATIO_TOL,
+        "ratio {ratio}"
+    );
     // Missing step size: a typed error naming the option.
     assert_eq!(
-        Rk4::new(sys, NoEvents, 0.0, &[1.0, 0.0], 1.0, &SolverOptions::default()).unwrap_err(),
+        Rk4::new(
+            sys,
+            NoEvents,
+            0.0,
+            &[1.0, 0.0],
+            1.0,
+            &SolverOptions::default()
+        )
+        .unwrap_err(),
         Error::MissingOption {
             name: "fixed_step",
             method: "Rk4"
@@ -331,4 +356,64 @@ fn shared_models_keep_their_invariants() {
     let x = sol.last_state();
     assert!((x.iter().sum::<f64>() - 1.0).abs() < MASS);
     assert_abs_diff_eq!(x[0], 0.7158, epsilon = ROBERTSON_X1);
+}
+
+/// A model error declared recoverable in a trial stage is cured by a smaller step:
+/// ẋ = −λx (λ = 1/s) is defined for x > 0 only; the exact solution stays positive, but a first
+/// step of 10 s puts Dopri5's second stage at x(1 − 2) < 0. Declared recoverable, that stage
+/// rejects the step and the solver goes on; undeclared, it stops the solver.
+#[test]
+fn recoverable_errors_reject_the_step_and_retry() {
+    /// Global error at rtol = 1e-10 (atol far below the solution) over 12 decay times:
+    /// ≲ 12 · 10 rtol relative; 1e-7 leaves a margin.
+    const DECAY_TOL: f64 = 1e-7;
+    struct Fence {
+        recoverable: bool,
+    }
+    impl OdeSystem for Fence {
+        type Workspace = ();
+        type Error = ModelError;
+        fn dim(&self) -> usize {
+            1
+        }
+        fn workspace(&self) {}
+        fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64], _: &mut ()) -> Result<(), ModelError> {
+            if x[0] <= 0.0 {
+                return Err(ModelError::Domain { t, x: x[0] });
+            }
+            dx[0] = -x[0];
+            Ok(())
+        }
+        fn is_recoverable(&self, err: &ModelError) -> bool {
+            self.recoverable && matches!(err, ModelError::Domain { .. })
+        }
+    }
+    let opts = SolverOptions::new(1e-10, 1e-16)
+        .unwrap()
+        .with_h_initial(10.0)
+        .unwrap()
+        .with_record(Record::Nothing);
+    let run = |recoverable| {
+        solve(
+            Method::Dopri5,
+            &Fence { recoverable },
+            0.0,
+            &[1.0],
+            12.0,
+            &NoEvents,
+            &opts,
+        )
+    };
+    let ok = run(true).unwrap();
+    approx::assert_relative_eq!(
+        ok.last_state()[0],
+        (-12.0f64).exp(),
+        max_relative = DECAY_TOL
+    );
+    assert!(ok.stats.rejected > 0, "{:?}", ok.stats);
+    assert!(
+        matches!(run(false), Err(ModelError::Domain { .. })),
+        "{:?}",
+        run(false)
+    );
 }

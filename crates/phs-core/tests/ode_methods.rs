@@ -95,7 +95,13 @@ impl OdeSystem for Oscillator {
         dxdt.copy_from_slice(f.as_slice());
         Ok(())
     }
-    fn jacobian(&self, _t: f64, _x: &[f64], jac: &mut DMatrix<f64>, _ws: &mut ()) -> Result<(), Error> {
+    fn jacobian(
+        &self,
+        _t: f64,
+        _x: &[f64],
+        jac: &mut DMatrix<f64>,
+        _ws: &mut (),
+    ) -> Result<(), Error> {
         // column-major [[0, 1], [−ω², 0]]
         jac.copy_from_slice(&[0.0, -self.omega * self.omega, 1.0, 0.0]);
         Ok(())

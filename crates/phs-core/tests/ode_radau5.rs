@@ -4,11 +4,8 @@
 //! `ode_methods.rs`.
 
 use approx::assert_abs_diff_eq;
-use nalgebra::DMatrix;
 use phs_core::ode::test_models::{VanDerPol, WithFdJacobian};
-use phs_core::ode::{
-    Dopri5, Method, NoEvents, OdeSystem, Record, SolverOptions, StepOutcome, Stepper, solve,
-};
+use phs_core::ode::{Dopri5, Method, NoEvents, Record, SolverOptions, StepOutcome, Stepper, solve};
 
 /// Van der Pol μ = 1000 at t = 2000 vs the Test Set reference: relative error allowed at
 /// rtol = 1e-10. Near the fast jumps the global error is amplified by ~10³–10⁴ over the local
@@ -41,10 +38,26 @@ fn van_der_pol_mu_1000_matches_test_set_reference() {
     let sys = VanDerPol { mu: 1000.0 };
     for analytic_jacobian in [true, false] {
         let sol = if analytic_jacobian {
-            solve(Method::Radau5, &sys, 0.0, &[2.0, 0.0], 2000.0, &NoEvents, &opts)
+            solve(
+                Method::Radau5,
+                &sys,
+                0.0,
+                &[2.0, 0.0],
+                2000.0,
+                &NoEvents,
+                &opts,
+            )
         } else {
             let fd = WithFdJacobian(sys);
-            solve(Method::Radau5, &fd, 0.0, &[2.0, 0.0], 2000.0, &NoEvents, &opts)
+            solve(
+                Method::Radau5,
+                &fd,
+                0.0,
+                &[2.0, 0.0],
+                2000.0,
+                &NoEvents,
+                &opts,
+            )
         }
         .unwrap();
         let x = sol.last_state();

@@ -1,7 +1,6 @@
 //! Closed-loop simulation of a VSA driving a linear joint through the power-continuous
 //! connection of Figure 5.2, with the energy ledger (section 5.1.3).
 
-use std::cell::RefCell;
 use std::f64::consts::TAU;
 
 use nalgebra::DVector;
@@ -534,7 +533,6 @@ pub struct ClosedLoop<D> {
 struct Segment<'a, D> {
     cl: &'a ClosedLoop<D>,
     d: f64,
-    failure: RefCell<Option<(f64, Error)>>,
 }
 
 impl<D: VsaDesign> Segment<'_, D> {
@@ -544,28 +542,32 @@ impl<D: VsaDesign> Segment<'_, D> {
 }
 
 impl<D: VsaDesign> OdeSystem for Segment<'_, D> {
+    type Workspace = ();
+    type Error = Error;
     fn dim(&self) -> usize {
         self.n() + 5
     }
-    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64]) {
-        match self.cl.evaluate(t, x) {
-            Ok(e) => {
-                let n = self.n();
-                dx[..n].copy_from_slice(&e.rate.qdot);
-                dx[n] = x[n + 1];
-                dx[n + 1] = (e.point.force() + self.d) / self.cl.joint.mass;
-                dx[n + 2] = e.power;
-                dx[n + 3] = e.power.abs();
-                dx[n + 4] = self.d * x[n + 1];
-            }
-            Err(err) => {
-                let mut f = self.failure.borrow_mut();
-                if f.is_none() {
-                    *f = Some((t, err));
-                }
-                dx.fill(f64::NAN);
-            }
-        }
+    fn workspace(&self) {}
+    /// # Errors
+    /// [`Error::LeftDomain`] at `t` with the design's or the controller's error inside.
+    fn rhs(&self, t: f64, x: &[f64], dx: &mut [f64], _ws: &mut ()) -> Result<()> {
+        let e = self.cl.evaluate(t, x).map_err(|source| Error::LeftDomain {
+            t,
+            source: Box::new(source),
+        })?;
+        let n = self.n();
+        dx[..n].copy_from_slice(&e.rate.qdot);
+        dx[n] = x[n + 1];
+        dx[n + 1] = (e.point.force() + self.d) / self.cl.joint.mass;
+        dx[n + 2] = e.power;
+        dx[n + 3] = e.power.abs();
+        dx[n + 4] = self.d * x[n + 1];
+        Ok(())
+    }
+    /// A trial stage outside the domain is cured by a smaller step (the accepted states are
+    /// inside it).
+    fn is_recoverable(&self, err: &Error) -> bool {
+        matches!(err, Error::LeftDomain { .. })
     }
 }
 
@@ -667,11 +669,7 @@ impl<D: VsaDesign> ClosedLoop<D> {
                 .filter(|&t| t > a + eps && t < b - eps)
                 .collect();
             times.push(b);
-            let seg = Segment {
-                cl: self,
-                d,
-                failure: RefCell::new(None),
-            };
+            let seg = Segment { cl: self, d };
             let sol = solve(
                 Method::Dopri5,
                 &seg,
@@ -683,14 +681,11 @@ impl<D: VsaDesign> ClosedLoop<D> {
             );
             let sol = match sol {
                 Ok(s) => s,
-                Err(e) => {
-                    let (t, source) = seg
-                        .failure
-                        .borrow_mut()
-                        .take()
-                        .unwrap_or((samples.last().map_or(a, |s| s.t), Error::Phs(e)));
+                Err(e @ Error::LeftDomain { .. }) => return Err(e),
+                // A solver failure (budget, step size): reported at the last sample reached.
+                Err(source) => {
                     return Err(Error::LeftDomain {
-                        t,
+                        t: samples.last().map_or(a, |s| s.t),
                         source: Box::new(source),
                     });
                 }

@@ -94,7 +94,7 @@ fn e(id: &'static str) -> impl Fn(glc::Error) -> HarnessError {
     move |err| HarnessError::experiment(id, err)
 }
 
-fn ep(id: &'static str) -> impl Fn(phs_core::Error) -> HarnessError {
+fn ep<E: std::fmt::Display>(id: &'static str) -> impl Fn(E) -> HarnessError {
     move |err| HarnessError::experiment(id, err)
 }
 
@@ -110,7 +110,7 @@ fn trajectory(
     x0: &[f64],
     t_end: f64,
     n: usize,
-) -> std::result::Result<Vec<(f64, f64)>, phs_core::Error> {
+) -> std::result::Result<Vec<(f64, f64)>, glc::Error> {
     let times: Vec<f64> = (0..=n).map(|k| t_end * k as f64 / n as f64).collect();
     let opts = SolverOptions::new(1e-9, 1e-11)?.with_record(Record::Times(times));
     let sol = solve(

@@ -8,13 +8,14 @@
 use gait_limit_cycle as glc;
 use glc::compliant::{
     CompliantCycle, CompliantMap, CompliantOptions, CompliantOutcome, CompliantParams,
-    CompliantWalker, HuntCrossley, Integrator, SectionCoords, StrideStart, TangentialLaw,
-    converges, find_cycle, seed_from_rigid,
+    CompliantWalker, HuntCrossley, SectionCoords, StrideStart, TangentialLaw, converges,
+    find_cycle, seed_from_rigid,
 };
 use glc::{
     CompassWalker, FixedPointOptions, Periodicity, StrideMap, StrideOptions, detect_period,
     find_fixed_point,
 };
+use phs_core::ode::Method;
 use rayon::prelude::*;
 
 use super::Experiment;
@@ -137,12 +138,12 @@ fn err(id: &'static str) -> impl Fn(glc::Error) -> HarnessError {
 
 /// Integrator options of single strides: Radau5 at the report's tolerance 1e-10.
 fn run_opts() -> CompliantOptions {
-    CompliantOptions::new(1e-10, 1e-10, Integrator::Radau5).expect("valid")
+    CompliantOptions::new(1e-10, 1e-10, Method::Radau5).expect("valid")
 }
 
 /// Integrator options of fixed points and Jacobians: Radau5 at 1e-12.
 fn fp_opts() -> CompliantOptions {
-    CompliantOptions::new(1e-12, 1e-12, Integrator::Radau5).expect("valid")
+    CompliantOptions::new(1e-12, 1e-12, Method::Radau5).expect("valid")
 }
 
 fn rigid_fixed_point(gamma: f64) -> glc::Result<glc::FixedPoint> {

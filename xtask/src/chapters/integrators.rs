@@ -10,8 +10,7 @@
 
 use nalgebra::{DMatrix, DVector};
 use phs_core::ode::{
-    DiscreteGradient, DiscreteGradientOptions, Dopri5, Method, NoEvents, Record, SolverOptions,
-    StepOutcome, Stepper,
+    DiscreteGradient, DiscreteGradientOptions, Method, NoEvents, Record, SolverOptions, solve,
 };
 use phs_core::{
     Dissipation, DrivenPhs, EnergyLedger, LedgerMethod, PortHamiltonian, SkewSymmetric,
@@ -82,21 +81,6 @@ impl PortHamiltonian for Pendulum {
     }
 }
 
-/// Classical RK4 step of the autonomous pH vector field.
-fn rk4_step<P: PortHamiltonian>(
-    sys: &P,
-    x: &DVector<f64>,
-    u: &DVector<f64>,
-    h: f64,
-) -> DVector<f64> {
-    let f = |x: &DVector<f64>| sys.dynamics(x, u);
-    let k1 = f(x);
-    let k2 = f(&(x + &k1 * (0.5 * h)));
-    let k3 = f(&(x + &k2 * (0.5 * h)));
-    let k4 = f(&(x + &k3 * h));
-    x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
-}
-
 fn discrete_gradient_energy(ctx: &Ctx) -> Result<ChapterPart> {
     let id = "ch3.discrete_gradient_energy";
     let err = |e: phs_core::Error| HarnessError::experiment(id, e);
@@ -107,36 +91,55 @@ fn discrete_gradient_energy(ctx: &Ctx) -> Result<ChapterPart> {
     let h0 = Pendulum.hamiltonian(&x0);
     let u = DVector::zeros(0);
 
-    // Discrete gradient and RK4, step by step.
+    // Discrete gradient, step by step.
     let opts = DiscreteGradientOptions::new(h).map_err(err)?;
     let mut dg = DiscreteGradient::new(Pendulum, 0.0, &x0, opts).map_err(err)?;
-    let mut x_rk = x0.clone();
     let mut e_dg = Vec::with_capacity(steps);
-    let mut e_rk = Vec::with_capacity(steps);
     for _ in 0..steps {
         dg.step(&u).map_err(err)?;
-        x_rk = rk4_step(&Pendulum, &x_rk, &u, h);
         e_dg.push((Pendulum.hamiltonian(dg.x()) - h0).abs());
-        e_rk.push((Pendulum.hamiltonian(&x_rk) - h0).abs());
     }
-    // DOPRI5 at the same fixed step (loose tolerance, h_initial = h_max = h).
     let ode = DrivenPhs::new(Pendulum, |_t: f64| DVector::zeros(0));
+    let energy_error =
+        |x: &[f64]| (Pendulum.hamiltonian(&DVector::from_column_slice(x)) - h0).abs();
+    // Classical RK4 at the step h (phs-core's fixed-step method), every step recorded.
+    let rk_opts = SolverOptions::default()
+        .with_fixed_step(h)
+        .and_then(|o| o.with_max_steps(steps + 1))
+        .map_err(err)?;
+    let rk = solve(
+        Method::Rk4,
+        &ode,
+        0.0,
+        x0.as_slice(),
+        t_end,
+        &NoEvents,
+        &rk_opts,
+    )
+    .map_err(err)?;
+    let e_rk: Vec<f64> = rk.iter().skip(1).map(|(_, x)| energy_error(x)).collect();
+    // DOPRI5 at the same fixed step (loose tolerance, h_initial = h_max = h).
     let dopts = SolverOptions::new(1.0, 1.0)
         .and_then(|o| o.with_h_initial(h))
         .and_then(|o| o.with_h_max(h))
         .and_then(|o| o.with_max_steps(10 * steps))
         .map_err(err)?;
-    let mut dp = Dopri5::new(&ode, NoEvents, 0.0, x0.as_slice(), t_end, &dopts).map_err(err)?;
-    let mut e_dp = Vec::with_capacity(steps + 1);
-    loop {
-        let outcome = dp.step().map_err(err)?;
-        let x = DVector::from_column_slice(dp.x());
-        e_dp.push((dp.t(), (Pendulum.hamiltonian(&x) - h0).abs()));
-        if outcome == StepOutcome::ReachedEnd {
-            break;
-        }
-    }
-    let rejected = dp.stats().rejected;
+    let dp = solve(
+        Method::Dopri5,
+        &ode,
+        0.0,
+        x0.as_slice(),
+        t_end,
+        &NoEvents,
+        &dopts,
+    )
+    .map_err(err)?;
+    let e_dp: Vec<(f64, f64)> = dp
+        .iter()
+        .skip(1)
+        .map(|(t, x)| (t, energy_error(x)))
+        .collect();
+    let rejected = dp.stats.rejected;
 
     let max_dg = e_dg.iter().fold(0.0_f64, |a, &b| a.max(b));
     let drift_rk = e_rk.iter().fold(0.0_f64, |a, &b| a.max(b));

@@ -450,7 +450,8 @@ fn stiffness_port(ctx: &Ctx) -> Result<ChapterPart> {
     for i in 0..=200 {
         let t = t_end * i as f64 / 200.0;
         let mut dx = [0.0; 3];
-        phs_core::ode::OdeSystem::rhs(&port, t, &[s0, 0.0, 0.0], &mut dx);
+        phs_core::ode::OdeSystem::rhs(&port, t, &[s0, 0.0, 0.0], &mut dx, &mut ())
+            .map_err(|e| fail(id, e))?;
         // dH_s/dt = k s ṡ
         clamped_power = clamped_power.max((params.spring_constant * s0 * dx[0]).abs());
     }

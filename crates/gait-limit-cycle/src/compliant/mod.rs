@@ -36,6 +36,6 @@ pub use section::{
 };
 pub use sensitivity::StrideSensitivity;
 pub use stride::{
-    CompliantOptions, CompliantOutcome, CompliantStride, Integrator, RATIO_MIN_LOAD, SCUFF_LIMIT,
+    CompliantOptions, CompliantOutcome, CompliantStride, RATIO_MIN_LOAD, SCUFF_LIMIT,
     SENSITIVITY_SUBSTEPS, StepLedger, StrideStart, SwingMode,
 };

@@ -96,7 +96,7 @@ impl SegmentNodes {
     }
 
     /// Nodes of the step `[last_step_start, t]` just taken by `s`.
-    pub fn fill(&mut self, s: &dyn Stepper) {
+    pub fn fill(&mut self, s: &dyn Stepper<Error = crate::Error>) {
         let (t0, t1) = (s.last_step_start(), s.t());
         self.h = t1 - t0;
         self.gauss = false;
@@ -115,7 +115,13 @@ impl SegmentNodes {
     /// the Gauss–Legendre nodes, all inside the part: the Jacobian at the step's end point
     /// would be taken on the wrong side of the switch (e.g. at a touchdown with the contact
     /// already active and the old tangential anchor, `∂F_t/∂z = −K δ/z_ref ≈ 1e11`).
-    pub fn fill_part(&mut self, s: &dyn Stepper, k: usize, m: usize, gauss: bool) {
+    pub fn fill_part(
+        &mut self,
+        s: &dyn Stepper<Error = crate::Error>,
+        k: usize,
+        m: usize,
+        gauss: bool,
+    ) {
         let (t0, t1) = (s.last_step_start(), s.t());
         let h = (t1 - t0) / m as f64;
         self.h = h;

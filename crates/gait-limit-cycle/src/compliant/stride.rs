@@ -4,7 +4,8 @@
 use nalgebra::DMatrix;
 use num_dual::{Dual64, DualNum};
 use phs_core::ode::{
-    Direction, Dopri5, EventFunctions, OdeSystem, Radau5, SolverOptions, StepOutcome, Stepper,
+    Direction, Dopri5, EventFunctions, Method, OdeSystem, Radau5, Rk4, SolverOptions, StepOutcome,
+    Stepper,
 };
 
 use super::dynamics::{Layout, NY_MAX};
@@ -14,25 +15,16 @@ use crate::error::{Result, ensure_positive};
 use crate::hybrid::FailureMode;
 use crate::walkers::min_strike_angle;
 
-/// Integration method of a compliant stride.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub enum Integrator {
-    /// Explicit Dormand–Prince 5(4) (`phs_core::ode::Dopri5`).
-    Dopri5,
-    /// Implicit Radau IIA order 5 (`phs_core::ode::Radau5`), for the stiff contact.
-    Radau5,
-}
-
 /// Options of a compliant stride simulation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CompliantOptions {
-    /// Integrator (default [`Integrator::Radau5`]: the contact is stiff — the Hunt–Crossley
+    /// Integration method (default [`Method::Radau5`]: the contact is stiff — the Hunt–Crossley
     /// ground has a time constant m/λz ≈ 10⁻⁵ s and the regularised Coulomb laws one of
     /// m v_ε/(μ F_n) ≈ 10⁻⁶ s — so an explicit method's step is bounded by stability, not
     /// accuracy: with the regularised-Coulomb law a stride takes about 10⁶ Dopri5 steps, a few
-    /// hundred Radau5 steps; `docs/models/compliant-walker-numerics.md`).
-    pub integrator: Integrator,
+    /// hundred Radau5 steps; `docs/models/compliant-walker-numerics.md`). [`Method::Rk4`]
+    /// takes its step from `solver.fixed_step`.
+    pub integrator: Method,
     /// Solver options (default rtol = atol = 1e-10, the report's tolerance, §2.2.2).
     pub solver: SolverOptions,
     /// Longest stride (s) before [`FailureMode::Timeout`], default 4 s.
@@ -46,7 +38,7 @@ impl CompliantOptions {
     ///
     /// # Errors
     /// [`crate::Error::Ode`] for invalid tolerances.
-    pub fn new(rtol: f64, atol: f64, integrator: Integrator) -> Result<Self> {
+    pub fn new(rtol: f64, atol: f64, integrator: Method) -> Result<Self> {
         Ok(Self {
             integrator,
             solver: SolverOptions::new(rtol, atol)?.with_max_steps(2_000_000)?,
@@ -73,7 +65,7 @@ impl CompliantOptions {
 
 impl Default for CompliantOptions {
     fn default() -> Self {
-        Self::new(1e-10, 1e-10, Integrator::Radau5).expect("valid defaults")
+        Self::new(1e-10, 1e-10, Method::Radau5).expect("valid defaults")
     }
 }
 
@@ -242,15 +234,20 @@ struct Phase<'a> {
 }
 
 impl OdeSystem for Phase<'_> {
+    type Workspace = ();
+    type Error = crate::Error;
     fn dim(&self) -> usize {
         self.lay.ny()
     }
-    fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
+    fn workspace(&self) {}
+    fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64], _ws: &mut ()) -> Result<()> {
         self.w.rhs_compact(self.lay, &self.setup, y, dy);
+        Ok(())
     }
-    fn jacobian(&self, _t: f64, y: &[f64], jac: &mut DMatrix<f64>) {
+    fn jacobian(&self, _t: f64, y: &[f64], jac: &mut DMatrix<f64>, _ws: &mut ()) -> Result<()> {
         self.w
             .jacobian_compact(self.lay, &self.setup, y, |i, j, v| jac[(i, j)] = v);
+        Ok(())
     }
 }
 
@@ -321,7 +318,7 @@ fn make_stepper<'a>(
     t: f64,
     x: &[f64],
     opts: &CompliantOptions,
-) -> Result<Box<dyn Stepper + 'a>> {
+) -> Result<Box<dyn Stepper<Error = crate::Error> + 'a>> {
     // The events read the same setup as the flow: a second Phase value.
     let ev = Phase {
         w: phase.w,
@@ -334,8 +331,16 @@ fn make_stepper<'a>(
     let y = &mut y[..phase.lay.ny()];
     phase.lay.pack(x, y);
     Ok(match opts.integrator {
-        Integrator::Dopri5 => Box::new(Dopri5::new(phase, ev, t, y, t_end, &opts.solver)?),
-        Integrator::Radau5 => Box::new(Radau5::new(phase, ev, t, y, t_end, &opts.solver)?),
+        Method::Dopri5 => Box::new(Dopri5::new(phase, ev, t, y, t_end, &opts.solver)?),
+        Method::Radau5 => Box::new(Radau5::new(phase, ev, t, y, t_end, &opts.solver)?),
+        Method::Rk4 => Box::new(Rk4::new(phase, ev, t, y, t_end, &opts.solver)?),
+        other => {
+            return Err(phs_core::Error::UnsupportedMethod {
+                method: other,
+                by: "compliant stride",
+            }
+            .into());
+        }
     })
 }
 

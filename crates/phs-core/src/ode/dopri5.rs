@@ -249,7 +249,8 @@ impl<S: OdeSystem, E: EventFunctions> Dopri5<S, E> {
 
     fn eval_fsal(&mut self) -> Result<(), S::Error> {
         self.stats.rhs_evals += 1;
-        self.sys.rhs(self.t, &self.x, &mut self.k[0], &mut self.ws)?;
+        self.sys
+            .rhs(self.t, &self.x, &mut self.k[0], &mut self.ws)?;
         check_finite_state("right-hand side", self.t, &self.k[0])?;
         self.fsal_valid = true;
         Ok(())
@@ -367,12 +368,27 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Dopri5<S, E> {
             let (h_clipped, last) =
                 begin_attempt(&self.stats, self.max_steps, self.t, self.t_end, h)?;
             h = h_clipped;
-            if !self.stages(h)? {
+            let finite = match self.stages(h) {
+                Ok(finite) => finite,
+                Err(e) if self.sys.is_recoverable(&e) => {
+                    nonfinite += 1;
+                    self.stats.rejected += 1;
+                    if nonfinite > MAX_NONFINITE_RETRIES {
+                        return Err(e);
+                    }
+                    h *= 0.1;
+                    last_rejected = true;
+                    continue;
+                }
+                Err(e) => return Err(e),
+            };
+            if !finite {
                 nonfinite += 1;
                 self.stats.rejected += 1;
                 if nonfinite > MAX_NONFINITE_RETRIES {
                     let mut index = self.x_new.iter().chain(&self.k[6]).chain(&self.err);
-                    let index = index.position(|v| !v.is_finite()).unwrap_or(0) % self.x.len().max(1);
+                    let index =
+                        index.position(|v| !v.is_finite()).unwrap_or(0) % self.x.len().max(1);
                     return Err(Error::NonFiniteState {
                         what: "trial stage",
                         index,

@@ -158,9 +158,9 @@ pub use discrete_gradient::{
     discrete_gradient,
 };
 pub use dopri5::Dopri5;
-pub use rk4::Rk4;
 pub use events::MAX_ROOT_ITERATIONS;
 pub use radau5::{RADAU5_MAX_NEWTON, Radau5};
+pub use rk4::Rk4;
 pub use solve::{Solution, solve, solve_stepper};
 
 use crate::{Error, Result};
@@ -178,7 +178,11 @@ pub const MIN_RTOL: f64 = 100.0 * f64::EPSILON;
 ///
 /// * **Fallible**: [`rhs`](Self::rhs) and [`jacobian`](Self::jacobian) return the model's own
 ///   error type ([`Error`](Self::Error), e.g. a configuration outside the model's domain); the
-///   solver stops at the first `Err` and returns it unchanged. Solver failures
+///   solver stops at the first `Err` and returns it unchanged — unless the model declares the
+///   error *recoverable* ([`is_recoverable`](Self::is_recoverable)) and it occurs in a trial
+///   stage of an adaptive method, which then rejects the step and retries with `h ← h/10` (as
+///   SUNDIALS does for a recoverable right-hand-side failure), returning the error after
+///   [`MAX_NONFINITE_RETRIES`] attempts. Solver failures
 ///   ([`crate::Error`]: step budget, step-size underflow, …) convert into the same type, so a
 ///   crate's solve functions return that crate's error enum. Non-finite *values* are not
 ///   errors of the model: the solver rejects the trial step (`h ← h/10`) and gives up with
@@ -278,6 +282,14 @@ pub trait OdeSystem {
     ) -> std::result::Result<(), Self::Error> {
         finite_difference_jacobian(self, t, x, jac, ws)
     }
+
+    /// Whether `err`, returned by [`rhs`](Self::rhs) in a trial stage, may be cured by a
+    /// smaller step (e.g. a stage that overshoots the model's domain). Default `false`: every
+    /// error stops the solver. Errors at accepted states are never recovered.
+    fn is_recoverable(&self, err: &Self::Error) -> bool {
+        let _ = err;
+        false
+    }
 }
 
 impl<T: OdeSystem + ?Sized> OdeSystem for &T {
@@ -306,6 +318,9 @@ impl<T: OdeSystem + ?Sized> OdeSystem for &T {
         ws: &mut T::Workspace,
     ) -> std::result::Result<(), T::Error> {
         (**self).jacobian(t, x, jac, ws)
+    }
+    fn is_recoverable(&self, err: &T::Error) -> bool {
+        (**self).is_recoverable(err)
     }
 }
 

@@ -608,6 +608,7 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Radau5<S, E> {
         let mut reject = false;
         let mut nonfinite = 0usize;
         let mut singular = 0usize;
+        let mut model_error: Option<S::Error>;
         let (h_taken, h_next, last) = loop {
             let (h_clipped, last) =
                 begin_attempt(&self.stats, self.max_steps, self.t, self.t_end, h)?;
@@ -634,7 +635,20 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Radau5<S, E> {
             }
             self.newton_start(h);
             let newt_before = self.stats.newton_iterations;
-            match self.newton(h)? {
+            // A recoverable model error in a stage counts as a non-finite stage; the error
+            // itself is returned if the retries run out on it.
+            let newton = match self.newton(h) {
+                Ok(outcome) => {
+                    model_error = None;
+                    outcome
+                }
+                Err(e) if self.sys.is_recoverable(&e) => {
+                    model_error = Some(e);
+                    Newton::NonFinite
+                }
+                Err(e) => return Err(e),
+            };
+            match newton {
                 Newton::Converged => {}
                 Newton::Failed(factor) => {
                     self.stats.rejected += 1;
@@ -647,7 +661,9 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Radau5<S, E> {
                     nonfinite += 1;
                     self.stats.rejected += 1;
                     if nonfinite > MAX_NONFINITE_RETRIES {
-                        return Err(self.nonfinite_stage(h));
+                        return Err(model_error
+                            .take()
+                            .unwrap_or_else(|| self.nonfinite_stage(h)));
                     }
                     h *= 0.1;
                     reject = true;
@@ -656,11 +672,21 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Radau5<S, E> {
                 }
             }
             let newt = self.stats.newton_iterations - newt_before;
-            let Some(err) = self.error_estimate(h, self.first || reject)? else {
+            let estimate = match self.error_estimate(h, self.first || reject) {
+                Ok(estimate) => estimate,
+                Err(e) if self.sys.is_recoverable(&e) => {
+                    model_error = Some(e);
+                    None
+                }
+                Err(e) => return Err(e),
+            };
+            let Some(err) = estimate else {
                 nonfinite += 1;
                 self.stats.rejected += 1;
                 if nonfinite > MAX_NONFINITE_RETRIES {
-                    return Err(self.nonfinite_stage(h));
+                    return Err(model_error
+                        .take()
+                        .unwrap_or_else(|| self.nonfinite_stage(h)));
                 }
                 h *= 0.1;
                 reject = true;

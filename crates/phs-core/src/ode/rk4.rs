@@ -182,7 +182,8 @@ impl<S: OdeSystem, E: EventFunctions> Rk4<S, E> {
 
     fn eval_f(&mut self) -> Result<(), S::Error> {
         self.stats.rhs_evals += 1;
-        self.sys.rhs(self.t, &self.x, &mut self.k[0], &mut self.ws)?;
+        self.sys
+            .rhs(self.t, &self.x, &mut self.k[0], &mut self.ws)?;
         check_finite_state("right-hand side", self.t, &self.k[0])?;
         self.f_valid = true;
         Ok(())

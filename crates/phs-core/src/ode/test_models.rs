@@ -43,10 +43,7 @@ impl Harmonic {
     /// ```
     pub fn exact(&self, t: f64, [x0, v0]: [f64; 2]) -> [f64; 2] {
         let (s, c) = (self.omega * t).sin_cos();
-        [
-            x0 * c + v0 / self.omega * s,
-            -x0 * self.omega * s + v0 * c,
-        ]
+        [x0 * c + v0 / self.omega * s, -x0 * self.omega * s + v0 * c]
     }
 }
 
@@ -304,5 +301,8 @@ impl<S: OdeSystem> OdeSystem for WithFdJacobian<S> {
         ws: &mut S::Workspace,
     ) -> std::result::Result<(), S::Error> {
         super::finite_difference_jacobian(&self.0, t, x, j, ws)
+    }
+    fn is_recoverable(&self, err: &S::Error) -> bool {
+        self.0.is_recoverable(err)
     }
 }
