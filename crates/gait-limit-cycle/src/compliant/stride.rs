@@ -4,8 +4,8 @@
 use nalgebra::DMatrix;
 use num_dual::{Dual64, DualNum};
 use phs_core::ode::{
-    Direction, Dopri5, EventFunctions, Method, OdeSystem, Radau5, Rk4, SolverOptions, StepOutcome,
-    Stepper,
+    Bdf, Direction, Dopri5, EventFunctions, Method, OdeSystem, Radau5, Rk4, SolverOptions,
+    StepOutcome, Stepper,
 };
 
 use super::dynamics::{Layout, NY_MAX};
@@ -334,6 +334,7 @@ fn make_stepper<'a>(
         Method::Dopri5 => Box::new(Dopri5::new(phase, ev, t, y, t_end, &opts.solver)?),
         Method::Radau5 => Box::new(Radau5::new(phase, ev, t, y, t_end, &opts.solver)?),
         Method::Rk4 => Box::new(Rk4::new(phase, ev, t, y, t_end, &opts.solver)?),
+        Method::Bdf => Box::new(Bdf::new(phase, ev, t, y, t_end, &opts.solver)?),
         other => {
             return Err(phs_core::Error::UnsupportedMethod {
                 method: other,

@@ -39,6 +39,7 @@
 //! |---|---|---|---|
 //! | [`Dopri5`] | explicit Runge–Kutta, Dormand & Prince (1980), 5(4) with FSAL | 5, dense output 4 | non-stiff problems |
 //! | [`Radau5`] | implicit Radau IIA, 3 stages, Hairer & Wanner (1996) RADAU5 | 5 (stage order 3), dense output 3 | stiff problems (contact, high-gain, μ ≫ 1) |
+//! | [`Bdf`] | variable-order NDF/BDF, Shampine & Reichelt (1997), as `ode15s` and scipy's `BDF` | 1–5, dense output of the order | stiff problems with slowly changing Jacobians |
 //! | [`Rk4`] | classical Runge–Kutta, fixed step [`SolverOptions::fixed_step`] | 4, dense output 3 (Hermite) | reproducing fixed-step computations |
 //! | [`DiscreteGradient`] ([`discrete_gradient`]) | implicit midpoint discrete gradient (Gonzalez 1996) | 2, fixed step | port-Hamiltonian systems: exact discrete power balance |
 //!
@@ -144,6 +145,7 @@
 //! * O. Gonzalez, "Time integration and discrete Hamiltonian systems", J. Nonlinear Sci. 6 (1996)
 //!   449–467 (midpoint discrete gradient).
 
+mod bdf;
 mod discrete_gradient;
 mod dopri5;
 mod events;
@@ -153,6 +155,7 @@ mod rk4;
 mod solve;
 pub mod test_models;
 
+pub use bdf::{BDF_MAX_NEWTON, BDF_MAX_ORDER, Bdf};
 pub use discrete_gradient::{
     DG_BLEND_REL, DG_MAX_NEWTON, DgStep, DiscreteGradient, DiscreteGradientOptions, dg_blend,
     discrete_gradient,
@@ -931,6 +934,9 @@ pub enum Method {
     /// Classical 4th-order Runge–Kutta with the fixed step [`SolverOptions::fixed_step`]
     /// ([`Rk4`]): for reproducing fixed-step computations, not for accuracy.
     Rk4,
+    /// Variable-order backward differentiation formulas, NDF form, orders 1–5 ([`Bdf`]; the
+    /// method of MATLAB's `ode15s` and scipy's `BDF`), for stiff problems.
+    Bdf,
 }
 
 /// Validate `t0`, `x0`, `t_end` for a stepper.

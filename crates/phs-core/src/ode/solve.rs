@@ -1,7 +1,7 @@
 //! Whole-interval driver: [`solve`] and [`Solution`].
 
 use super::{
-    Dopri5, EventFunctions, EventHit, Method, OdeSystem, Radau5, Record, Rk4, SolverOptions,
+    Bdf, Dopri5, EventFunctions, EventHit, Method, OdeSystem, Radau5, Record, Rk4, SolverOptions,
     SolverStats, StepOutcome, Stepper, StopReason,
 };
 use crate::Error;
@@ -120,6 +120,10 @@ pub fn solve<S: OdeSystem, E: EventFunctions>(
         }
         Method::Rk4 => {
             let mut s = Rk4::new(sys, events, t0, x0, t_end, opts)?;
+            solve_stepper(&mut s, &opts.record)
+        }
+        Method::Bdf => {
+            let mut s = Bdf::new(sys, events, t0, x0, t_end, opts)?;
             solve_stepper(&mut s, &opts.record)
         }
     }
