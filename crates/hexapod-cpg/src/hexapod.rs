@@ -6,7 +6,8 @@ use nalgebra::{
     Isometry3, Matrix3, Matrix3xX, Point3, Translation3, Unit, UnitQuaternion, Vector3, Vector6,
 };
 use phs_core::ode::{
-    Direction, EventFunctions, Method, OdeSystem, Record, SolverOptions, StopReason, solve,
+    Direction, EventFunctions, Method, OdeSystem, Record, SolverOptions, SolverStats, StopReason,
+    solve,
 };
 use screw_zmp::{GroundPlane, PointContact, ZmpOptions, center_of_pressure};
 
@@ -983,7 +984,7 @@ impl Hexapod {
             hex: self,
             opts: *opts,
         };
-        let sol = solve(Method::Dopri5, self, 0.0, &x0, opts.duration, &ev, &so)?;
+        let sol = solve(opts.method, self, 0.0, &x0, opts.duration, &ev, &so)?;
         let mut samples = vec![self.sample(0.0, &x0)];
         for (t, x) in sol.iter() {
             samples.push(self.sample(t, x));
@@ -1037,6 +1038,7 @@ impl Hexapod {
             ledger_end,
             metrics,
             steps: sol.stats.steps,
+            stats: sol.stats,
         })
     }
 }
@@ -1096,7 +1098,13 @@ pub struct RunOptions {
     pub settle: f64,
     /// Sampling interval of the recorded trajectory (s), default 0.005.
     pub sample_dt: f64,
-    /// Relative tolerance of DOPRI5, default 1e-5.
+    /// Integration method, default [`Method::Dopri5`]. The stiff methods [`Method::Radau5`]
+    /// and [`Method::Bdf`] work with finite-difference Jacobians (one per n + 1 right-hand
+    /// sides) and are slower on these models (1 s of concept 1 at rtol 1e-5: Dopri5 2.2×,
+    /// Bdf 1.0×, Radau5 0.15× real time); [`Method::Rk4`] needs a fixed step, which this
+    /// options struct does not set, and is refused.
+    pub method: Method,
+    /// Relative tolerance, default 1e-5.
     pub rtol: f64,
     /// Absolute tolerance (state units), default 1e-7.
     pub atol: f64,
@@ -1118,6 +1126,7 @@ impl Default for RunOptions {
             duration: 4.0,
             settle: 1.5,
             sample_dt: 0.005,
+            method: Method::Dopri5,
             rtol: 1e-5,
             atol: 1e-7,
             max_steps: 2_000_000,
@@ -1139,7 +1148,8 @@ impl RunOptions {
     /// # Errors
     /// [`Error::NonPositive`], [`Error::NonFinite`], [`Error::OutOfRange`] (settle must lie
     /// in `[0, duration)`, sample_dt ≤ duration, `duration / sample_dt` ≤
-    /// [`RunOptions::MAX_SAMPLES`], `name = "samples"`).
+    /// [`RunOptions::MAX_SAMPLES`], `name = "samples"`); [`Error::Integrator`] with
+    /// `UnsupportedMethod` for [`Method::Rk4`].
     pub fn validate(&self) -> Result<()> {
         positive("duration", self.duration)?;
         in_range("settle", self.settle, 0.0, self.duration)?;
@@ -1171,6 +1181,13 @@ impl RunOptions {
         in_range("max_tilt", self.max_tilt, 0.0, std::f64::consts::PI)?;
         positive("smooth_height_rms", self.smooth_height_rms)?;
         positive("smooth_pitch_rms", self.smooth_pitch_rms)?;
+        if !matches!(self.method, Method::Dopri5 | Method::Radau5 | Method::Bdf) {
+            return Err(phs_core::Error::UnsupportedMethod {
+                method: self.method,
+                by: "Hexapod::run",
+            }
+            .into());
+        }
         Ok(())
     }
 }
@@ -1414,6 +1431,9 @@ pub struct RunResult {
     pub metrics: Option<Metrics>,
     /// Accepted integration steps.
     pub steps: usize,
+    /// The integrator's work counters (steps, rejections, right-hand-side and Jacobian
+    /// evaluations, LU factorisations).
+    pub stats: SolverStats,
 }
 
 impl HipMap {

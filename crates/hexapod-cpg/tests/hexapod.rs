@@ -220,3 +220,46 @@ fn rhs_is_bitwise_identical_on_every_thread() {
         }
     });
 }
+
+/// The integration method is selectable: the stiff BDF closes the same energy ledger (its
+/// residual, the integration error of the energy integrals, within `LEDGER_RTOL` of the energy
+/// throughput at rtol 1e-8) and reports its work; a fixed-step method without a step is
+/// refused by name.
+#[test]
+fn run_with_bdf_closes_the_ledger_and_reports_its_work() {
+    let hex = hexapod(LegConcept::Slip, 3000.0, 4.0);
+    let opts = RunOptions {
+        duration: 0.3,
+        settle: 0.1,
+        rtol: 1e-8,
+        atol: 1e-10,
+        method: phs_core::ode::Method::Bdf,
+        ..RunOptions::default()
+    };
+    let r = hex.run(&opts).unwrap();
+    assert_eq!(r.outcome, RunOutcome::Completed);
+    let b = &r.ledger_end;
+    let throughput = b.actuator_positive - b.actuator_negative
+        + b.leg_damping
+        + b.decoupler_damping
+        + b.contact_dissipation;
+    let residual = b.residual(&r.ledger_initial);
+    assert!(
+        residual.abs() < LEDGER_RTOL * throughput,
+        "{residual} vs {throughput}"
+    );
+    assert!(
+        r.stats.jac_evals > 0 && r.stats.lu_decompositions > 0,
+        "{:?}",
+        r.stats
+    );
+    assert_eq!(r.steps, r.stats.steps);
+    let rk4 = RunOptions {
+        method: phs_core::ode::Method::Rk4,
+        ..opts
+    };
+    assert!(matches!(
+        hex.run(&rk4),
+        Err(Error::Integrator(phs_core::Error::UnsupportedMethod { .. }))
+    ));
+}
