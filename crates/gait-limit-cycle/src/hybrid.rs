@@ -20,7 +20,7 @@
 //! end point along the post-reset flow, is absent).
 
 use nalgebra::DMatrix;
-use phs_core::ode::{Direction, Dopri5, EventFunctions, OdeSystem, SolverOptions, Stepper};
+use phs_core::ode::{Direction, EventFunctions, Method, SolverOptions, Stepper, stepper};
 
 use crate::error::{Error, Result, ensure_finite, ensure_positive};
 use crate::flow::{
@@ -120,6 +120,8 @@ impl<H: HybridSystem + ?Sized> EventFunctions for Guards<'_, H> {
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct StrideOptions {
+    /// Integration method (default [`Method::Dopri5`]: the rigid walkers are not stiff).
+    pub method: Method,
     /// Integrator options (default rtol = atol = 1e-11).
     pub solver: SolverOptions,
     /// Longest stride (model time units) before [`FailureMode::Timeout`], default 20.
@@ -134,6 +136,7 @@ impl StrideOptions {
     pub fn new(rtol: f64, atol: f64, t_max: f64) -> Result<Self> {
         ensure_positive("t_max", t_max)?;
         Ok(Self {
+            method: Method::Dopri5,
             solver: SolverOptions::new(rtol, atol)?.with_max_steps(1_000_000)?,
             t_max,
         })
@@ -228,22 +231,30 @@ pub fn simulate_stride<H: HybridSystem + ?Sized>(
     if sensitivity {
         let v = Variational::new(sys);
         let y0 = v.initial(x0);
-        let s = Dopri5::new(&v, ev, 0.0, &y0, opts.t_max, &opts.solver)?;
+        let s = stepper(opts.method, &v, ev, 0.0, &y0, opts.t_max, &opts.solver)?;
         finish(sys, s, n, true)
     } else {
-        let s = Dopri5::new(AsOde(sys), ev, 0.0, x0, opts.t_max, &opts.solver)?;
+        let s = stepper(
+            opts.method,
+            AsOde(sys),
+            ev,
+            0.0,
+            x0,
+            opts.t_max,
+            &opts.solver,
+        )?;
         finish(sys, s, n, false)
     }
 }
 
-fn finish<H: HybridSystem + ?Sized, S: OdeSystem<Error = crate::Error>, E: EventFunctions>(
+fn finish<H: HybridSystem + ?Sized>(
     sys: &H,
-    mut s: Dopri5<S, E>,
+    mut s: Box<dyn Stepper<Error = crate::Error> + '_>,
     n: usize,
     sensitivity: bool,
 ) -> Result<StrideOutcome> {
     loop {
-        let Some((i, t)) = step_to_event(&mut s)? else {
+        let Some((i, t)) = step_to_event(&mut *s)? else {
             return Ok(StrideOutcome::Failed {
                 mode: FailureMode::Timeout,
                 t: s.t(),
@@ -359,7 +370,15 @@ pub fn stride_trajectory<H: HybridSystem + ?Sized>(
         });
     }
     let ev = Guards(sys);
-    let mut s = Dopri5::new(AsOde(sys), ev, 0.0, x0, opts.t_max, &opts.solver)?;
+    let mut s = stepper(
+        opts.method,
+        AsOde(sys),
+        ev,
+        0.0,
+        x0,
+        opts.t_max,
+        &opts.solver,
+    )?;
     let mut out = vec![(0.0, x0.to_vec())];
     let mut next = dt;
     let mut buf = vec![0.0; n];

@@ -4,8 +4,7 @@
 use nalgebra::DMatrix;
 use num_dual::{Dual64, DualNum};
 use phs_core::ode::{
-    Bdf, Direction, Dopri5, EventFunctions, Method, OdeSystem, Radau5, Rk4, SolverOptions,
-    StepOutcome, Stepper,
+    Direction, EventFunctions, Method, OdeSystem, SolverOptions, StepOutcome, Stepper,
 };
 
 use super::dynamics::{Layout, NY_MAX};
@@ -330,19 +329,7 @@ fn make_stepper<'a>(
     let mut y = [0.0; NY_MAX];
     let y = &mut y[..phase.lay.ny()];
     phase.lay.pack(x, y);
-    Ok(match opts.integrator {
-        Method::Dopri5 => Box::new(Dopri5::new(phase, ev, t, y, t_end, &opts.solver)?),
-        Method::Radau5 => Box::new(Radau5::new(phase, ev, t, y, t_end, &opts.solver)?),
-        Method::Rk4 => Box::new(Rk4::new(phase, ev, t, y, t_end, &opts.solver)?),
-        Method::Bdf => Box::new(Bdf::new(phase, ev, t, y, t_end, &opts.solver)?),
-        other => {
-            return Err(phs_core::Error::UnsupportedMethod {
-                method: other,
-                by: "compliant stride",
-            }
-            .into());
-        }
-    })
+    phs_core::ode::stepper(opts.integrator, phase, ev, t, y, t_end, &opts.solver)
 }
 
 impl CompliantWalker {

@@ -164,7 +164,7 @@ pub use dopri5::Dopri5;
 pub use events::MAX_ROOT_ITERATIONS;
 pub use radau5::{RADAU5_MAX_NEWTON, Radau5};
 pub use rk4::Rk4;
-pub use solve::{Solution, solve, solve_stepper};
+pub use solve::{Solution, solve, solve_stepper, stepper};
 
 use crate::{Error, Result};
 use nalgebra::DMatrix;

@@ -129,6 +129,43 @@ pub fn solve<S: OdeSystem, E: EventFunctions>(
     }
 }
 
+/// A stepper of `method` at `(t0, x0)` towards `t_end` (s), behind the [`Stepper`] trait: the
+/// one way to turn a [`Method`] into a stepper (for hybrid systems that step, stop at guards
+/// and reset).
+///
+/// # Errors
+/// As the method's constructor ([`Dopri5::new`], [`Radau5::new`], [`Rk4::new`],
+/// [`Bdf::new`]).
+///
+/// # Examples
+/// ```
+/// use phs_core::ode::{stepper, FnSystem, Method, NoEvents, SolverOptions, StepOutcome};
+/// let decay = FnSystem::new(1, |_t: f64, x: &[f64], dx: &mut [f64]| dx[0] = -x[0]);
+/// let opts = SolverOptions::new(1e-9, 1e-12)?;
+/// for method in [Method::Dopri5, Method::Radau5, Method::Bdf] {
+///     let mut s = stepper(method, &decay, NoEvents, 0.0, &[1.0], 1.0, &opts)?;
+///     while s.step()? != StepOutcome::ReachedEnd {}
+///     approx::assert_relative_eq!(s.x()[0], (-1.0f64).exp(), max_relative = 1e-7);
+/// }
+/// # Ok::<(), phs_core::Error>(())
+/// ```
+pub fn stepper<'a, S: OdeSystem + 'a, E: EventFunctions + 'a>(
+    method: Method,
+    sys: S,
+    events: E,
+    t0: f64,
+    x0: &[f64],
+    t_end: f64,
+    opts: &SolverOptions,
+) -> Result<Box<dyn Stepper<Error = S::Error> + 'a>, S::Error> {
+    Ok(match method {
+        Method::Dopri5 => Box::new(Dopri5::new(sys, events, t0, x0, t_end, opts)?),
+        Method::Radau5 => Box::new(Radau5::new(sys, events, t0, x0, t_end, opts)?),
+        Method::Rk4 => Box::new(Rk4::new(sys, events, t0, x0, t_end, opts)?),
+        Method::Bdf => Box::new(Bdf::new(sys, events, t0, x0, t_end, opts)?),
+    })
+}
+
 /// Drive `stepper` from its current state to its end time or first terminal event, recording
 /// as `record` says (times of [`Record::Times`] before the current time are skipped).
 ///
