@@ -9,10 +9,62 @@ use crate::ode::{
 };
 use crate::{Error, PortHamiltonian, Result};
 
-/// Step budget of [`LedgerMethod::DiscreteGradient`]: `⌈(t_end − t0)/h⌉` above this is
-/// [`Error::TooManySteps`] before any step is taken (the adaptive methods use
-/// [`SolverOptions::max_steps`]).
-pub const LEDGER_MAX_STEPS: usize = 10_000_000;
+/// Default step budget of [`LedgerMethod::DiscreteGradient`] ([`LedgerBudget::max_steps`]):
+/// `⌈(t_end − t0)/h⌉` above this is [`Error::TooManySteps`] before any step is taken (the
+/// adaptive methods use [`SolverOptions::max_steps`]). 10⁶ steps of a two-state oscillator
+/// take about 6 s on one core (the budget was 10⁷: about a minute).
+pub const LEDGER_MAX_STEPS: usize = 1_000_000;
+
+/// Default bound on the rows a discrete-gradient ledger keeps ([`LedgerBudget::max_rows`]):
+/// 10⁵ rows of a two-state system are about 15 MB (every one of 10⁷ steps kept was 1.5 GB).
+pub const LEDGER_MAX_ROWS: usize = 100_000;
+
+/// Work and memory bounds of [`simulate_ledger_with_budget`] for
+/// [`LedgerMethod::DiscreteGradient`] (the adaptive methods are bounded by their
+/// [`SolverOptions`]: `max_steps` and the record times).
+///
+/// # Examples
+/// ```
+/// use phs_core::{LEDGER_MAX_ROWS, LEDGER_MAX_STEPS, LedgerBudget};
+/// let b = LedgerBudget::default();
+/// assert_eq!((b.max_steps, b.max_rows), (LEDGER_MAX_STEPS, LEDGER_MAX_ROWS));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct LedgerBudget {
+    /// Largest number of steps `⌈(t_end − t0)/h⌉`, checked before the first step
+    /// ([`Error::TooManySteps`] beyond it); default [`LEDGER_MAX_STEPS`].
+    pub max_steps: usize,
+    /// Largest number of rows after the initial one; default [`LEDGER_MAX_ROWS`]. A run of
+    /// `steps ≤ max_rows` keeps every step; a longer one keeps every `k`-th step,
+    /// `k = ⌈steps / max_rows⌉`, and the last (the energy integrals are accumulated over every
+    /// step either way, so each kept row is exact).
+    pub max_rows: usize,
+}
+
+impl Default for LedgerBudget {
+    fn default() -> Self {
+        Self {
+            max_steps: LEDGER_MAX_STEPS,
+            max_rows: LEDGER_MAX_ROWS,
+        }
+    }
+}
+
+impl LedgerBudget {
+    /// Check the fields.
+    ///
+    /// # Errors
+    /// [`Error::NonPositive`] for a zero `max_steps` or `max_rows`.
+    pub fn validate(&self) -> Result<()> {
+        for (name, v) in [("max_steps", self.max_steps), ("max_rows", self.max_rows)] {
+            if v == 0 {
+                return Err(Error::NonPositive { name, value: 0.0 });
+            }
+        }
+        Ok(())
+    }
+}
 
 /// A port-Hamiltonian system driven by an input signal `u(t)`, as an [`OdeSystem`] on `x`:
 /// `ẋ = (J(x) − R(x))∇H(x) + g(x) u(t)`.
@@ -103,8 +155,9 @@ pub enum LedgerMethod {
         options: SolverOptions,
     },
     /// The fixed-step [`DiscreteGradient`] method with step `h` (s); the input is sampled at
-    /// the midpoint of each step; every step is recorded. `t_end − t0` should be a multiple of
-    /// `h`: the last step is shortened to end at `t_end`.
+    /// the midpoint of each step; every step is recorded, up to [`LedgerBudget::max_rows`]
+    /// rows (beyond, every `k`-th step). `t_end − t0` should be a multiple of `h`: the last
+    /// step is shortened to end at `t_end`.
     DiscreteGradient {
         /// Step size (s).
         h: f64,
@@ -207,7 +260,8 @@ impl EnergyLedger {
 }
 
 /// Integrate `sys` from `(t0, x0)` to `t_end` (s) under `input(t)` and keep the energy ledger
-/// (see [`EnergyLedger`] for the quantities and how the residual closes).
+/// (see [`EnergyLedger`] for the quantities and how the residual closes), within the default
+/// [`LedgerBudget`] (see [`simulate_ledger_with_budget`]).
 ///
 /// # Errors
 /// [`Error::DimensionMismatch`] if `x0` or `input(t0)` has the wrong length, or for an empty
@@ -217,6 +271,10 @@ impl EnergyLedger {
 /// [`Error::TooManySteps`] if the discrete-gradient method would need more than
 /// [`LEDGER_MAX_STEPS`] steps; [`Error::NonFiniteState`] if an energy of a ledger row is not
 /// finite; any error of the solver.
+///
+/// Bounded: the discrete-gradient method by [`LEDGER_MAX_STEPS`] steps of at most
+/// `max_newton` Newton iterations each and [`LEDGER_MAX_ROWS`] rows; the adaptive methods by
+/// their options' `max_steps`.
 ///
 /// # Examples
 /// A capacitor–resistor `H = x²/(2C)`, `R = r`: from `x0` without input the dissipated energy
@@ -247,6 +305,51 @@ where
     P: PortHamiltonian,
     U: Fn(f64) -> DVector<f64>,
 {
+    simulate_ledger_with_budget(sys, input, t0, x0, t_end, method, &LedgerBudget::default())
+}
+
+/// [`simulate_ledger`] with an explicit [`LedgerBudget`] for the discrete-gradient method.
+///
+/// # Errors
+/// As [`simulate_ledger`], with `budget.max_steps` for [`LEDGER_MAX_STEPS`];
+/// [`Error::NonPositive`] for a zero budget field.
+///
+/// # Examples
+/// A million-step run is refused at once with a budget of 1000 steps; a 100-step run kept in
+/// 10 rows (every 10th step) ends with the same last row as the full ledger.
+/// ```
+/// use nalgebra::{DMatrix, DVector};
+/// use phs_core::{Dissipation, Error, LedgerBudget, LedgerMethod, LinearPhs, SkewSymmetric,
+///     simulate_ledger, simulate_ledger_with_budget};
+/// let sys = LinearPhs::new(DMatrix::identity(2, 2),
+///     SkewSymmetric::new(DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -1.0, 0.0]))?,
+///     Dissipation::zeros(2), DMatrix::zeros(2, 0))?;
+/// let (x0, u) = (DVector::from_vec(vec![1.0, 0.0]), |_t: f64| DVector::zeros(0));
+/// let small = LedgerBudget { max_steps: 1000, max_rows: 10 };
+/// let huge = LedgerMethod::DiscreteGradient { h: 1e-6 };
+/// let e = simulate_ledger_with_budget(&sys, u, 0.0, &x0, 1.0, &huge, &small).unwrap_err();
+/// assert!(matches!(e, Error::TooManySteps { max_steps: 1000, .. }));
+/// let dg = LedgerMethod::DiscreteGradient { h: 0.01 };
+/// let kept = simulate_ledger_with_budget(&sys, u, 0.0, &x0, 1.0, &dg, &small)?;
+/// let full = simulate_ledger(&sys, u, 0.0, &x0, 1.0, &dg)?;
+/// assert_eq!((kept.rows.len(), full.rows.len()), (11, 101));
+/// assert_eq!(kept.last(), full.last());
+/// # Ok::<(), phs_core::Error>(())
+/// ```
+pub fn simulate_ledger_with_budget<P, U>(
+    sys: P,
+    input: U,
+    t0: f64,
+    x0: &DVector<f64>,
+    t_end: f64,
+    method: &LedgerMethod,
+    budget: &LedgerBudget,
+) -> Result<EnergyLedger>
+where
+    P: PortHamiltonian,
+    U: Fn(f64) -> DVector<f64>,
+{
+    budget.validate()?;
     let (n, m) = (sys.state_dim(), sys.input_dim());
     crate::ensure_finite("t0", t0)?;
     crate::ensure_finite("t_end", t_end)?;
@@ -311,13 +414,18 @@ where
             let steps_f = ((span / h) * (1.0 - 1e-12)).ceil().max(1.0);
             // Checked before the loop: `as usize` saturates, so a tiny `h` would otherwise
             // mean an (effectively) endless loop of Newton solves.
-            if steps_f > LEDGER_MAX_STEPS as f64 {
+            if steps_f > budget.max_steps as f64 {
                 return Err(Error::TooManySteps {
-                    max_steps: LEDGER_MAX_STEPS,
+                    max_steps: budget.max_steps,
                     t: t0,
                 });
             }
             let steps = steps_f as usize;
+            // keep every `stride`-th row (and the last): at most `max_rows` rows after t0
+            let stride = steps.div_ceil(budget.max_rows);
+            ledger
+                .rows
+                .reserve((steps / stride + 2).min(LEDGER_MAX_ROWS + 2));
             for k in 0..steps {
                 let t_k = t0 + k as f64 * h;
                 let h_k = if k + 1 == steps { t_end - t_k } else { *h };
@@ -329,6 +437,9 @@ where
                     per_port[i] += s.supplied_per_port[i];
                 }
                 dissipated += s.dissipated;
+                if (k + 1) % stride != 0 && k + 1 != steps {
+                    continue;
+                }
                 let t_row = if k + 1 == steps {
                     t_end
                 } else {

@@ -12,7 +12,8 @@ mod port;
 pub use dirac::{Causality, DIRAC_RTOL, DiracStructure, Mtf, Port, vsa_from_elements, vsa_hybrid};
 pub use error::{Error, Result, ensure_finite, ensure_positive};
 pub use ledger::{
-    DrivenPhs, EnergyLedger, LEDGER_MAX_STEPS, LedgerMethod, LedgerRow, simulate_ledger,
+    DrivenPhs, EnergyLedger, LEDGER_MAX_ROWS, LEDGER_MAX_STEPS, LedgerBudget, LedgerMethod,
+    LedgerRow, simulate_ledger, simulate_ledger_with_budget,
 };
 pub use matrix::{Dissipation, STRUCTURE_RTOL, SkewSymmetric};
 pub use phs::{Interconnection, LinearPhs, PortHamiltonian, PowerBalance, gradient_autodiff};

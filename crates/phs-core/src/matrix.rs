@@ -119,7 +119,11 @@ impl SkewSymmetric {
         Self(DMatrix::zeros(n, n))
     }
 
-    /// Wrap without checking. The caller guarantees `J = −Jᵀ`.
+    /// Wrap without checking, for structures assembled inside a model's
+    /// [`PortHamiltonian::structure`](crate::PortHamiltonian::structure) (called at every
+    /// right-hand side evaluation). The caller guarantees finite entries and `J = −Jᵀ`.
+    /// Validating constructors that take a `SkewSymmetric` ([`LinearPhs::new`](crate::LinearPhs::new))
+    /// check it again.
     pub fn new_unchecked(j: DMatrix<f64>) -> Self {
         Self(j)
     }
@@ -226,7 +230,10 @@ impl Dissipation {
         Self(DMatrix::zeros(n, n))
     }
 
-    /// Wrap without checking. The caller guarantees `R = Rᵀ ⪰ 0`.
+    /// Wrap without checking, for matrices assembled inside a model's
+    /// [`PortHamiltonian::dissipation`](crate::PortHamiltonian::dissipation). The caller
+    /// guarantees finite entries and `R = Rᵀ ⪰ 0`. Validating constructors that take a
+    /// `Dissipation` ([`LinearPhs::new`](crate::LinearPhs::new)) check it again.
     pub fn new_unchecked(r: DMatrix<f64>) -> Self {
         Self(r)
     }

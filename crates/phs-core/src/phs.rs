@@ -176,12 +176,20 @@ impl TryFrom<LinearPhsRepr> for LinearPhs {
 impl LinearPhs {
     /// Build from the energy matrix `Q` (symmetric positive semi-definite), `J`, `R`, `g`.
     ///
+    /// `J` and `R` are checked again (by [`SkewSymmetric::new`] and [`Dissipation::new`]), so
+    /// that a matrix wrapped by `new_unchecked` cannot carry a NaN or a structural defect into
+    /// the system; a checked `J`, `R` pass unchanged (their symmetrisation is exact for
+    /// normal entries).
+    ///
     /// # Errors
     /// [`Error::DimensionMismatch`] when the sizes disagree; [`Error::NotSymmetric`]
-    /// or [`Error::NotPositiveSemiDefinite`] for `Q`; [`Error::NonFinite`] for `g`.
+    /// or [`Error::NotPositiveSemiDefinite`] for `Q` or `R`; [`Error::NotSkewSymmetric`] for
+    /// `J`; [`Error::NonFinite`] for `Q`, `J`, `R` or `g`.
     pub fn new(q: DMatrix<f64>, j: SkewSymmetric, r: Dissipation, g: DMatrix<f64>) -> Result<Self> {
         let n = q.nrows();
         let q = Dissipation::new(q)?.into_inner(); // same invariant: symmetric PSD
+        let j = SkewSymmetric::new(j.into_inner())?;
+        let r = Dissipation::new(r.into_inner())?;
         for (name, got) in [("J", j.dim()), ("R", r.dim()), ("g rows", g.nrows())] {
             if got != n {
                 return Err(Error::DimensionMismatch {
