@@ -55,7 +55,8 @@ impl TryFrom<UnitAxisRepr> for UnitAxis {
         const UNIT_ROUND_TRIP_TOL: f64 = 4.0 * f64::EPSILON;
         let normalised = Self::new(r.0)?;
         if (r.0.norm() - 1.0).abs() <= UNIT_ROUND_TRIP_TOL {
-            Ok(Self::new_unchecked(r.0))
+            // The constructor's checks passed: the vector is finite and unit to round-off.
+            Ok(Self(Unit::new_unchecked(r.0)))
         } else {
             Ok(normalised)
         }
@@ -87,18 +88,6 @@ impl UnitAxis {
         }
         let w = v / s;
         Ok(Self(Unit::new_normalize(w)))
-    }
-
-    /// Wraps a vector the caller guarantees to be finite and of unit length.
-    ///
-    /// # Examples
-    /// ```
-    /// use nalgebra::Vector3;
-    /// use screw_zmp::UnitAxis;
-    /// assert_eq!(UnitAxis::new_unchecked(Vector3::z()).into_inner(), Vector3::z());
-    /// ```
-    pub fn new_unchecked(v: Vector3<f64>) -> Self {
-        Self(Unit::new_unchecked(v))
     }
 
     /// The unit +x axis.

@@ -294,13 +294,11 @@ impl PartialOrd for Node {
 /// points where no equilibrium inside the design's domain is found are skipped.
 ///
 /// # Errors
-/// [`DatasheetSpec::validate`] errors; [`Error::EmptyRange`] when no grid point is valid;
+/// [`DatasheetSpec::validate`] errors; [`Error::DimensionMismatch`] unless `spec.q_box` has
+/// one range per q; [`Error::EmptyRange`] when no grid point is valid;
 /// [`Error::NonFiniteDerived`] when an energy of the sheet overflows. Newton is bounded
 /// (50 steps per grid point; a point that does not converge is skipped), and so are the grid
 /// ([`DATASHEET_MAX_POINTS`]) and the path search ([`DATASHEET_MAX_EDGES`]).
-///
-/// # Panics
-/// If `spec.q_box` does not have `n` entries.
 ///
 /// # Examples
 /// ```
@@ -315,11 +313,10 @@ impl PartialOrd for Node {
 /// approx::assert_relative_eq!(sheet.stiffness_min, 0.8, epsilon = 1e-12);
 /// approx::assert_relative_eq!(sheet.stiffness_max, 4.0, epsilon = 1e-12);
 /// ```
-#[track_caller]
 pub fn datasheet<D: VsaDesign>(design: &D, spec: &DatasheetSpec) -> Result<Datasheet> {
     spec.validate()?;
     let n = design.dims().dof;
-    assert_eq!(spec.q_box.len(), n, "q_box needs one range per q");
+    crate::error::ensure_len("q_box", n, spec.q_box.len())?;
     let g = spec.grid;
     let total = g.pow(n as u32);
     let f_target = -spec.held_load;

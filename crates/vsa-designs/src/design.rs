@@ -92,10 +92,10 @@ impl Configuration {
     /// The configuration displaced by `(δq, δr)`.
     ///
     /// # Errors
-    /// [`Error::NonFinite`] if the result is not finite.
-    #[track_caller]
+    /// [`Error::NonFinite`] if the result is not finite, [`Error::DimensionMismatch`] if `dq`
+    /// and `q` differ in length.
     pub fn displaced(&self, dq: &DVector<f64>, dr: f64) -> Result<Self> {
-        assert_eq!(dq.len(), self.q.len(), "δq has the wrong dimension");
+        crate::error::ensure_len("dq", self.q.len(), dq.len())?;
         let q = &self.q + dq;
         Self::new(q.as_slice(), self.r + dr)
     }
@@ -263,25 +263,16 @@ pub trait VsaDesign {
     ///
     /// # Errors
     /// The design's [`check_configuration`](Self::check_configuration) and
-    /// [`check_spring_state`](Self::check_spring_state) errors, [`Error::NonFiniteDerived`].
-    ///
-    /// # Panics
-    /// If `c.q()` does not have `dims().dof` entries (a programmer error).
-    #[track_caller]
+    /// [`check_spring_state`](Self::check_spring_state) errors, [`Error::NonFiniteDerived`];
+    /// [`Error::DimensionMismatch`] if `c.q()` does not have `dims().dof` entries (`"q"`) or
+    /// the design's kinematics returns other than `dims().springs` spring states
+    /// (`"kinematics output"`).
     fn spring_state(&self, c: &Configuration) -> Result<DVector<f64>> {
         let dims = self.dims();
-        assert_eq!(
-            c.q().len(),
-            dims.dof,
-            "configuration has the wrong number of q"
-        );
+        crate::error::ensure_len("q", dims.dof, c.q().len())?;
         self.check_configuration(c)?;
         let s = self.kinematics(c.q().as_slice(), c.r());
-        assert_eq!(
-            s.len(),
-            dims.springs,
-            "kinematics returned the wrong number of springs"
-        );
+        crate::error::ensure_len("kinematics output", dims.springs, s.len())?;
         check_finite_vec("s", &s)?;
         self.check_spring_state(&s)?;
         Ok(DVector::from_vec(s))
@@ -291,7 +282,6 @@ pub trait VsaDesign {
     ///
     /// # Errors
     /// As [`spring_state`](Self::spring_state).
-    #[track_caller]
     fn jacobians(&self, c: &Configuration) -> Result<(DMatrix<f64>, DVector<f64>)> {
         let _ = self.spring_state(c)?;
         let (a, b) = raw_jacobians(self, c.q().as_slice(), c.r());
@@ -306,7 +296,6 @@ pub trait VsaDesign {
     ///
     /// # Errors
     /// As [`spring_state`](Self::spring_state); [`Error::Phs`] if phs-core rejects `(A, B)`.
-    #[track_caller]
     fn dirac_structure(&self, c: &Configuration) -> Result<phs_core::DiracStructure> {
         let (a, b) = self.jacobians(c)?;
         let mut bm = DMatrix::from_column_slice(b.len(), 1, b.as_slice());
@@ -327,11 +316,11 @@ pub trait VsaDesign {
     /// Spring efforts e_S = ∂H/∂s and the stiffness metric M = ∂²H/∂s² at state `s`.
     ///
     /// # Errors
-    /// The design's [`check_spring_state`](Self::check_spring_state), [`Error::NonFiniteDerived`].
-    #[track_caller]
+    /// The design's [`check_spring_state`](Self::check_spring_state), [`Error::NonFiniteDerived`],
+    /// [`Error::DimensionMismatch`] if `s` does not have `dims().springs` entries.
     fn effort_and_metric(&self, s: &DVector<f64>) -> Result<(DVector<f64>, DMatrix<f64>)> {
         let m = self.dims().springs;
-        assert_eq!(s.len(), m, "spring state has the wrong dimension");
+        crate::error::ensure_len("s", m, s.len())?;
         check_finite_vec("s", s.as_slice())?;
         self.check_spring_state(s.as_slice())?;
         let s0: Vec<HyperDual64> = lift(s.as_slice());
@@ -359,7 +348,6 @@ pub trait VsaDesign {
     ///
     /// # Errors
     /// As [`spring_state`](Self::spring_state).
-    #[track_caller]
     fn force(&self, c: &Configuration) -> Result<f64> {
         let _ = self.spring_state(c)?;
         let q: Vec<Dual64> = lift(c.q().as_slice());
@@ -371,7 +359,6 @@ pub trait VsaDesign {
     ///
     /// # Errors
     /// As [`spring_state`](Self::spring_state).
-    #[track_caller]
     fn stiffness(&self, c: &Configuration) -> Result<f64> {
         let _ = self.spring_state(c)?;
         let q: Vec<Dual2_64> = lift(c.q().as_slice());
@@ -383,7 +370,6 @@ pub trait VsaDesign {
     ///
     /// # Errors
     /// As [`spring_state`](Self::spring_state).
-    #[track_caller]
     fn stored_energy(&self, c: &Configuration) -> Result<f64> {
         let s = self.spring_state(c)?;
         check_finite("H", self.energy(s.as_slice()))
@@ -393,7 +379,6 @@ pub trait VsaDesign {
     ///
     /// # Errors
     /// As [`spring_state`](Self::spring_state).
-    #[track_caller]
     fn evaluate(&self, c: &Configuration) -> Result<Evaluation> {
         let s = self.spring_state(c)?;
         let (a, b) = self.jacobians(c)?;

@@ -119,6 +119,17 @@ pub enum Error {
         /// The bound.
         max: usize,
     },
+    /// A vector or matrix passed by the caller (or returned by a user design's kinematics)
+    /// has the wrong size.
+    #[error("dimension mismatch for `{name}`: expected {expected}, got {got}")]
+    DimensionMismatch {
+        /// Name of the offending quantity.
+        name: &'static str,
+        /// Expected dimension.
+        expected: usize,
+        /// Dimension received.
+        got: usize,
+    },
     /// An error from `phs-core`.
     #[error(transparent)]
     Phs(#[from] phs_core::Error),
@@ -126,6 +137,22 @@ pub enum Error {
 
 /// Result alias of this crate.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Returns `Err(DimensionMismatch)` unless `got == expected`.
+///
+/// # Errors
+/// [`Error::DimensionMismatch`].
+pub(crate) fn ensure_len(name: &'static str, expected: usize, got: usize) -> Result<()> {
+    if got == expected {
+        Ok(())
+    } else {
+        Err(Error::DimensionMismatch {
+            name,
+            expected,
+            got,
+        })
+    }
+}
 
 /// Returns `Err(NonFinite)` unless `value` is finite.
 ///

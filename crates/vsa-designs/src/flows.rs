@@ -6,7 +6,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::design::{Configuration, VsaDesign, check_finite_vec};
-use crate::error::{Error, Result, ensure_finite};
+use crate::error::{Error, Result, ensure_finite, ensure_len};
 use crate::linalg;
 
 /// Relative threshold below which the stiffness metric `M` counts as singular: its smallest
@@ -71,7 +71,8 @@ fn m_dot(metric: &DMatrix<f64>, u: &DVector<f64>, v: &DVector<f64>) -> f64 {
 ///
 /// # Errors
 /// [`Error::SingularMetric`] if `M` is not positive definite (to [`METRIC_RTOL`]),
-/// [`Error::OutputDecoupled`] if `B = 0`, [`Error::NonFinite`] for non-finite input.
+/// [`Error::OutputDecoupled`] if `B = 0`, [`Error::NonFinite`] for non-finite input,
+/// [`Error::DimensionMismatch`] unless `metric` is m × m for `b` of length m.
 ///
 /// # Examples
 /// The two quadratic springs of section 4.5.2, `M = diag(2ks1, 2ks2)`, `B = [−R, R]`:
@@ -87,7 +88,8 @@ fn m_dot(metric: &DMatrix<f64>, u: &DVector<f64>, v: &DVector<f64>) -> f64 {
 /// ```
 pub fn m_frame(metric: &DMatrix<f64>, b: &DVector<f64>) -> Result<MFrame> {
     let m = b.len();
-    assert_eq!(metric.shape(), (m, m), "metric must be m × m");
+    ensure_len("metric rows", m, metric.nrows())?;
+    ensure_len("metric columns", m, metric.ncols())?;
     for &v in metric.iter().chain(b.iter()) {
         ensure_finite("M or B", v)?;
     }
@@ -203,10 +205,8 @@ impl PowerFlows {
 ///
 /// # Errors
 /// The design's configuration errors, [`Error::SingularMetric`], [`Error::OutputDecoupled`],
-/// [`Error::NonFinite`] for a non-finite `q_dot`.
-///
-/// # Panics
-/// If `q_dot` does not have `n` entries.
+/// [`Error::NonFinite`] for a non-finite `q_dot`, [`Error::DimensionMismatch`] if `q_dot`
+/// does not have `n` entries or `c` does not fit the design.
 ///
 /// # Examples
 /// The antagonistic design at equal spring loads: all control power is trapped, μ = 1.
@@ -219,13 +219,12 @@ impl PowerFlows {
 /// approx::assert_relative_eq!(pf.mu().unwrap(), 1.0, epsilon = 1e-12);
 /// assert!(pf.split_residual().abs() < 1e-14);
 /// ```
-#[track_caller]
 pub fn power_flows<D: VsaDesign>(
     design: &D,
     c: &Configuration,
     q_dot: &DVector<f64>,
 ) -> Result<PowerFlows> {
-    assert_eq!(q_dot.len(), design.dims().dof, "q̇ has the wrong dimension");
+    ensure_len("q_dot", design.dims().dof, q_dot.len())?;
     for &v in q_dot.iter() {
         ensure_finite("q_dot", v)?;
     }
