@@ -583,7 +583,8 @@ impl Hexapod {
     /// rates from the CPG's right-hand side.
     ///
     /// # Panics
-    /// If `x` has the wrong length.
+    /// If `x` has the wrong length ([`Hexapod::try_hip_targets`] returns a typed error
+    /// instead).
     #[track_caller]
     pub fn hip_targets(&self, t: f64, x: &[f64]) -> [HipTarget; LEG_COUNT] {
         assert_eq!(x.len(), self.dim(), "hexapod state length");
@@ -592,6 +593,15 @@ impl Hexapod {
         let dx = &mut dx[..cx.len()];
         self.cpg.rhs(t, cx, dx);
         self.map.targets(&self.cpg, cx, dx)
+    }
+
+    /// [`Hexapod::hip_targets`] with the state length checked.
+    ///
+    /// # Errors
+    /// [`Error::Dimension`] if `x` does not have [`OdeSystem::dim`] entries.
+    pub fn try_hip_targets(&self, t: f64, x: &[f64]) -> Result<[HipTarget; LEG_COUNT]> {
+        self.multibody_state(x)?;
+        Ok(self.hip_targets(t, x))
     }
 
     /// Total mass m (kg).
@@ -707,6 +717,10 @@ impl Hexapod {
     }
 
     /// World positions of the six feet at a state (m).
+    ///
+    /// # Panics
+    /// If `x` is shorter than [`OdeSystem::dim`] ([`Hexapod::try_feet`] returns a typed error
+    /// instead).
     pub fn feet(&self, x: &[f64]) -> [Point3<f64>; LEG_COUNT] {
         let (nq, nv_end, _, _) = self.offsets();
         let kin = self.mb.kinematics(&x[..nq], &x[nq..nv_end]);
@@ -714,6 +728,15 @@ impl Hexapod {
             self.mb
                 .point_position(&kin, self.foot_body[i], &self.foot_point[i])
         })
+    }
+
+    /// [`Hexapod::feet`] with the state length checked.
+    ///
+    /// # Errors
+    /// [`Error::Dimension`] if `x` does not have [`OdeSystem::dim`] entries.
+    pub fn try_feet(&self, x: &[f64]) -> Result<[Point3<f64>; LEG_COUNT]> {
+        self.multibody_state(x)?;
+        Ok(self.feet(x))
     }
 
     /// The initial state: joints at rest, hips at the CPG's zero-amplitude targets, CPG on the
@@ -884,7 +907,19 @@ impl Hexapod {
         }
     }
 
+    /// [`Hexapod::ledger`] with the state length checked.
+    ///
+    /// # Errors
+    /// [`Error::Dimension`] if `x` does not have [`OdeSystem::dim`] entries.
+    pub fn try_ledger(&self, t: f64, x: &[f64]) -> Result<Ledger> {
+        self.multibody_state(x)?;
+        Ok(self.ledger(t, x))
+    }
+
     /// The energy ledger at state `x` (time `t`).
+    ///
+    /// # Panics
+    /// If `x` has the wrong length ([`Hexapod::try_ledger`] returns a typed error instead).
     pub fn ledger(&self, t: f64, x: &[f64]) -> Ledger {
         let mut dx = vec![0.0; x.len()];
         let mut scratch = RhsScratch::default();
@@ -956,15 +991,20 @@ impl Hexapod {
     /// The run stops early — a typed outcome, not an error — when the body falls (its centre
     /// below `opts.fall_height`) or flips (tilt above `opts.max_tilt`).
     ///
+    /// Bounded in time by [`RunOptions::step_budget`] attempted DOPRI5 steps (six right-hand
+    /// side evaluations each, plus the bounded event location) and in memory by
+    /// [`RunOptions::MAX_SAMPLES`].
+    ///
     /// # Errors
-    /// [`RunOptions::validate`]; integrator errors (step budget, step-size underflow).
+    /// [`RunOptions::validate`]; integrator errors (`TooManySteps` when the step budget is
+    /// exhausted, step-size underflow, a non-finite state).
     pub fn run(&self, opts: &RunOptions) -> Result<RunResult> {
         opts.validate()?;
         let x0 = self.initial_state(0.001)?;
         let n_samples = (opts.duration / opts.sample_dt).floor() as usize;
         let times: Vec<f64> = (1..=n_samples).map(|k| k as f64 * opts.sample_dt).collect();
         let so = SolverOptions::new(opts.rtol, opts.atol)?
-            .with_max_steps(opts.max_steps)?
+            .with_max_steps(opts.step_budget())?
             .with_record(Record::Times(times));
         let ev = FallEvents {
             hex: self,
@@ -1081,8 +1121,18 @@ pub struct RunOptions {
     pub rtol: f64,
     /// Absolute tolerance (state units), default 1e-7.
     pub atol: f64,
-    /// Step budget, default 2 000 000.
+    /// Step budget of the whole run (every attempted DOPRI5 step counts), default 200 000.
+    /// The run's budget is the smaller of this and [`RunOptions::max_steps_per_second`] ×
+    /// `duration`; when it is exhausted the run fails with
+    /// `Error::Integrator(TooManySteps)`.
     pub max_steps: usize,
+    /// Step budget per simulated second, default 25 000: the gaits of the report's studies
+    /// need at most about 10 500 steps per simulated second (concept 3, k_leg = 10⁵ N/m), so a
+    /// run that needs more than 2.4 times that (a leg stiffness of 10¹² N/m needs millions
+    /// per second) stops within seconds instead of running for minutes. Options serialised
+    /// without this field read back with the default.
+    #[cfg_attr(feature = "serde", serde(default = "default_max_steps_per_second"))]
+    pub max_steps_per_second: f64,
     /// The body has fallen when its centre is below this height (m), default 0.04.
     pub fall_height: f64,
     /// The body has flipped when its tilt exceeds this angle (rad), default 1.0 (57°).
@@ -1093,6 +1143,11 @@ pub struct RunOptions {
     pub smooth_pitch_rms: f64,
 }
 
+#[cfg(feature = "serde")]
+fn default_max_steps_per_second() -> f64 {
+    RunOptions::default().max_steps_per_second
+}
+
 impl Default for RunOptions {
     fn default() -> Self {
         Self {
@@ -1101,7 +1156,8 @@ impl Default for RunOptions {
             sample_dt: 0.005,
             rtol: 1e-5,
             atol: 1e-7,
-            max_steps: 2_000_000,
+            max_steps: 200_000,
+            max_steps_per_second: 25_000.0,
             fall_height: 0.04,
             max_tilt: 1.0,
             smooth_height_rms: 0.004,
@@ -1115,12 +1171,29 @@ impl RunOptions {
     /// samples are allocated up front, so an unbounded count would exhaust memory.
     pub const MAX_SAMPLES: f64 = 1e6;
 
+    /// The step budget of a run: `min(max_steps, ⌈max_steps_per_second · duration⌉)`, at
+    /// least 1 (call on validated options).
+    ///
+    /// # Examples
+    /// ```
+    /// use hexapod_cpg::RunOptions;
+    /// assert_eq!(RunOptions::default().step_budget(), 100_000); // 4 s at 25 000 steps/s
+    /// let short = RunOptions { duration: 0.2, settle: 0.1, ..RunOptions::default() };
+    /// assert_eq!(short.step_budget(), 5_000);
+    /// ```
+    pub fn step_budget(&self) -> usize {
+        let per_duration = (self.max_steps_per_second * self.duration).ceil();
+        // `as usize` saturates; a NaN (unvalidated options) gives 0, hence the `max(1)`
+        (per_duration as usize).min(self.max_steps).max(1)
+    }
+
     /// Check the fields.
     ///
     /// # Errors
     /// [`Error::NonPositive`], [`Error::NonFinite`], [`Error::OutOfRange`] (settle must lie
     /// in `[0, duration)`, sample_dt ≤ duration, `duration / sample_dt` ≤
-    /// [`RunOptions::MAX_SAMPLES`], `name = "samples"`).
+    /// [`RunOptions::MAX_SAMPLES`], `name = "samples"`); [`Error::NonPositive`] for
+    /// `max_steps = 0` or a `max_steps_per_second` that is not > 0.
     pub fn validate(&self) -> Result<()> {
         positive("duration", self.duration)?;
         in_range("settle", self.settle, 0.0, self.duration)?;
@@ -1148,6 +1221,7 @@ impl RunOptions {
                 value: 0.0,
             });
         }
+        positive("max_steps_per_second", self.max_steps_per_second)?;
         crate::error::finite("fall_height", self.fall_height)?;
         in_range("max_tilt", self.max_tilt, 0.0, std::f64::consts::PI)?;
         positive("smooth_height_rms", self.smooth_height_rms)?;

@@ -480,7 +480,8 @@ impl Multibody {
     /// Poses and twists of all bodies.
     ///
     /// # Panics
-    /// If `pos`/`vel` have the wrong lengths.
+    /// If `pos`/`vel` have the wrong lengths ([`Multibody::try_kinematics`] returns a typed
+    /// error instead).
     #[track_caller]
     pub fn kinematics(&self, pos: &[f64], vel: &[f64]) -> Kinematics {
         let n = self.joint_count();
@@ -524,6 +525,10 @@ impl Multibody {
     }
 
     /// Passive joint torques/forces `τ_i = −k (q − q_rest) − c q̇` into `tau` (length n).
+    ///
+    /// # Panics
+    /// If `pos`, `vel` or `tau` are shorter than the model needs
+    /// ([`Multibody::try_passive_torques`] returns a typed error instead).
     pub fn passive_torques(&self, pos: &[f64], vel: &[f64], tau: &mut [f64]) {
         let (jo, jv) = (self.joint_offset(), self.joint_velocity_offset());
         for (k, b) in self.bodies.iter().enumerate() {
@@ -632,7 +637,8 @@ impl Multibody {
     /// `f_ext` (body coordinates about the body origin, length n + 1; gravity is added here).
     ///
     /// # Panics
-    /// On wrong slice lengths.
+    /// On wrong slice lengths ([`Multibody::try_forward_dynamics`] returns a typed error
+    /// instead).
     #[track_caller]
     pub fn forward_dynamics(
         &self,

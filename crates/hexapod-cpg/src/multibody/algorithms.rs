@@ -178,6 +178,48 @@ impl Multibody {
         check_len("velocity", vel.len(), self.nv())
     }
 
+    /// [`Multibody::kinematics`] with the lengths checked: the entry point for states from
+    /// outside (a file, a user); the unchecked form is the one the right-hand side uses.
+    ///
+    /// # Errors
+    /// [`Error::Dimension`] (`"position"`, `"velocity"`).
+    pub fn try_kinematics(&self, pos: &[f64], vel: &[f64]) -> Result<Kinematics> {
+        self.check_state(pos, vel)?;
+        Ok(self.kinematics(pos, vel))
+    }
+
+    /// [`Multibody::passive_torques`] with the lengths checked.
+    ///
+    /// # Errors
+    /// [`Error::Dimension`] (`"position"`, `"velocity"`, `"tau"`: length n).
+    pub fn try_passive_torques(&self, pos: &[f64], vel: &[f64], tau: &mut [f64]) -> Result<()> {
+        self.check_state(pos, vel)?;
+        check_len("tau", tau.len(), self.joint_count())?;
+        self.passive_torques(pos, vel, tau);
+        Ok(())
+    }
+
+    /// [`Multibody::forward_dynamics`] with the lengths checked (`tau` of length n, `f_ext` of
+    /// length n + 1, `acc` of length nv); [`Multibody::accelerations_with`] is the same with
+    /// generalized forces of length nv.
+    ///
+    /// # Errors
+    /// [`Error::Dimension`] (`"position"`, `"velocity"`, `"tau"`, `"f_ext"`, `"acceleration"`).
+    pub fn try_forward_dynamics(
+        &self,
+        pos: &[f64],
+        vel: &[f64],
+        tau: &[f64],
+        f_ext: &[Vector6<f64>],
+        acc: &mut [f64],
+    ) -> Result<Kinematics> {
+        self.check_state(pos, vel)?;
+        check_len("tau", tau.len(), self.joint_count())?;
+        check_len("f_ext", f_ext.len(), self.body_count())?;
+        check_len("acceleration", acc.len(), self.nv())?;
+        Ok(self.forward_dynamics(pos, vel, tau, f_ext, acc))
+    }
+
     fn check_f_ext(&self, f_ext: &[Vector6<f64>]) -> Result<()> {
         if f_ext.is_empty() {
             Ok(())
