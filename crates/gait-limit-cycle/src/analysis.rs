@@ -459,11 +459,8 @@ impl BasinGrid {
 /// # Errors
 /// [`Error::InvalidRange`] for fewer than 2 points per axis, an axis out of range, a
 /// non-finite or empty deviation range, or more than [`MAX_BASIN_CELLS`] cells;
-/// [`Error::OutOfRange`] for a bad `convergence_tol`; integrator errors.
-///
-/// # Panics
-/// If `center.len() != map.dim()` (programmer error).
-#[track_caller]
+/// [`Error::OutOfRange`] for a bad `convergence_tol`; [`Error::InvalidCount`] if
+/// `center.len() != map.dim()`; integrator errors.
 pub fn basin_of_attraction<M: PoincareMap + ?Sized>(
     map: &M,
     center: &[f64],
@@ -471,7 +468,7 @@ pub fn basin_of_attraction<M: PoincareMap + ?Sized>(
     criterion: &BasinCriterion,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<BasinCell>> {
-    assert_eq!(center.len(), map.dim(), "center has wrong dimension");
+    crate::error::ensure_len("center (length)", center.len(), map.dim())?;
     check_criterion(criterion)?;
     let cells = grid.counts[0].checked_mul(grid.counts[1]);
     for a in 0..2 {
@@ -521,7 +518,8 @@ pub const MAX_BASIN_CELLS: usize = 100_000_000;
 ///
 /// # Errors
 /// [`Error::NonPositive`] for bad `s_max`, `tol`; [`Error::OutOfRange`] for a bad
-/// `convergence_tol`; integrator errors.
+/// `convergence_tol`; [`Error::InvalidCount`] if `center` or `direction` does not have
+/// `map.dim()` entries (a short direction was silently truncated); integrator errors.
 pub fn largest_disturbance<M: PoincareMap + ?Sized>(
     map: &M,
     center: &[f64],
@@ -534,6 +532,8 @@ pub fn largest_disturbance<M: PoincareMap + ?Sized>(
     ensure_positive("s_max", s_max)?;
     ensure_positive("tol", tol)?;
     check_criterion(criterion)?;
+    crate::error::ensure_len("center (length)", center.len(), map.dim())?;
+    crate::error::ensure_len("direction (length)", direction.len(), map.dim())?;
     let test = |s: f64| -> Result<BasinCell> {
         let z: Vec<f64> = center
             .iter()

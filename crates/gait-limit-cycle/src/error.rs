@@ -126,6 +126,22 @@ pub(crate) fn ensure_positive(name: &'static str, value: f64) -> Result<f64> {
     }
 }
 
+/// Checks that a slice the caller passed has the length the model needs: a mismatch is an
+/// [`Error::InvalidCount`] with `min = max = expected` (as for the sizes of a
+/// [`crate::PassiveLti`]).
+pub(crate) fn ensure_len(name: &'static str, got: usize, expected: usize) -> Result<()> {
+    if got == expected {
+        Ok(())
+    } else {
+        Err(Error::InvalidCount {
+            name,
+            count: got,
+            min: expected,
+            max: expected,
+        })
+    }
+}
+
 /// Checks that `value` is finite.
 pub(crate) fn ensure_finite(name: &'static str, value: f64) -> Result<f64> {
     if value.is_finite() {

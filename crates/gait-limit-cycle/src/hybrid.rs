@@ -208,11 +208,8 @@ impl StrideOutcome {
 /// [`Error::Ode`] for integrator failures (a non-finite `x0`, a non-finite right-hand side,
 /// guard or state, the step budget); [`Error::Grazing`] if the reset guard is crossed
 /// tangentially while sensitivities are requested; [`Error::NonFinite`] if the reset map
-/// gives a non-finite state or sensitivity.
-///
-/// # Panics
-/// If `x0.len() != sys.dim()`.
-#[track_caller]
+/// gives a non-finite state or sensitivity; [`Error::InvalidCount`] if
+/// `x0.len() != sys.dim()`.
 pub fn simulate_stride<H: HybridSystem + ?Sized>(
     sys: &H,
     x0: &[f64],
@@ -220,7 +217,7 @@ pub fn simulate_stride<H: HybridSystem + ?Sized>(
     opts: &StrideOptions,
 ) -> Result<StrideOutcome> {
     let n = sys.dim();
-    assert_eq!(x0.len(), n, "state length must equal the system dimension");
+    crate::error::ensure_len("x0 (length)", x0.len(), n)?;
     let ev = OnState {
         events: Guards(sys),
         n,
@@ -334,11 +331,7 @@ pub const MAX_TRAJECTORY_SAMPLES: usize = 1_000_000;
 ///
 /// # Errors
 /// As [`simulate_stride`]; [`Error::NonPositive`] for `dt ≤ 0`; [`Error::InvalidCount`] if
-/// `t_max/dt` exceeds [`MAX_TRAJECTORY_SAMPLES`].
-///
-/// # Panics
-/// If `x0.len() != sys.dim()`.
-#[track_caller]
+/// `t_max/dt` exceeds [`MAX_TRAJECTORY_SAMPLES`] or `x0.len() != sys.dim()`.
 pub fn stride_trajectory<H: HybridSystem + ?Sized>(
     sys: &H,
     x0: &[f64],
@@ -347,7 +340,7 @@ pub fn stride_trajectory<H: HybridSystem + ?Sized>(
 ) -> Result<Option<Samples>> {
     ensure_positive("dt", dt)?;
     let n = sys.dim();
-    assert_eq!(x0.len(), n, "state length must equal the system dimension");
+    crate::error::ensure_len("x0 (length)", x0.len(), n)?;
     let budget = (opts.t_max / dt).ceil() + 2.0;
     if budget.is_nan() || budget > MAX_TRAJECTORY_SAMPLES as f64 {
         return Err(Error::InvalidCount {

@@ -177,10 +177,9 @@ pub(crate) fn next_crossing<A: Autonomous + ?Sized>(
 /// offset); [`Error::TrajectoryFailed`] if the section is not crossed within
 /// `max_return_time`; [`Error::NoConvergence`] / [`Error::Singular`] if Newton fails (also
 /// for a NaN residual or a monodromy matrix whose eigenvalues do not converge);
-/// [`Error::Ode`] for integrator failures (a non-finite guess, a diverging trajectory).
-///
-/// # Panics
-/// If `x_guess.len() != sys.dim()`.
+/// [`Error::Ode`] for integrator failures (a non-finite guess, a diverging trajectory);
+/// [`Error::InvalidCount`] if `x_guess` or the section normal does not have `sys.dim()`
+/// entries.
 ///
 /// # Examples
 /// Van der Pol at μ = 1 (period and amplitude of the cycle are known to many digits):
@@ -195,7 +194,6 @@ pub(crate) fn next_crossing<A: Autonomous + ?Sized>(
 /// assert!(c.is_stable());
 /// # Ok::<(), gait_limit_cycle::Error>(())
 /// ```
-#[track_caller]
 pub fn find_limit_cycle<A: Autonomous + ?Sized>(
     sys: &A,
     x_guess: &[f64],
@@ -203,12 +201,8 @@ pub fn find_limit_cycle<A: Autonomous + ?Sized>(
     opts: &CycleOptions,
 ) -> Result<LimitCycle> {
     let n = sys.dim();
-    assert_eq!(x_guess.len(), n, "initial guess has wrong dimension");
-    assert_eq!(
-        section.normal.len(),
-        n,
-        "section normal has wrong dimension"
-    );
+    crate::error::ensure_len("x_guess (length)", x_guess.len(), n)?;
+    crate::error::ensure_len("section normal (length)", section.normal.len(), n)?;
     ensure_positive("max_return_time", opts.max_return_time)?;
     ensure_positive("newton_tol", opts.newton_tol)?;
     if opts.samples > MAX_CYCLE_SAMPLES {
@@ -303,11 +297,9 @@ pub fn find_limit_cycle<A: Autonomous + ?Sized>(
 /// not to the sampling).
 ///
 /// # Errors
-/// [`Error::Ode`] for integrator failures.
-///
-/// # Panics
-/// If `i ≥ sys.dim()`.
-#[track_caller]
+/// [`Error::Ode`] for integrator failures; [`Error::InvalidCount`] if `i ≥ sys.dim()`
+/// (`count = i`, `max = dim − 1`) or the cycle's start state does not have `sys.dim()`
+/// entries.
 pub fn cycle_extremes<A: Autonomous + ?Sized>(
     sys: &A,
     cycle: &LimitCycle,
@@ -315,7 +307,15 @@ pub fn cycle_extremes<A: Autonomous + ?Sized>(
     opts: &SolverOptions,
 ) -> Result<(f64, f64)> {
     let n = sys.dim();
-    assert!(i < n, "component out of range");
+    if i >= n {
+        return Err(Error::InvalidCount {
+            name: "component index",
+            count: i,
+            min: 0,
+            max: n.saturating_sub(1),
+        });
+    }
+    crate::error::ensure_len("cycle start state (length)", cycle.x0.len(), n)?;
     let ev = EventFn::new(Direction::Either, |_t: f64, y: &[f64]| {
         let mut f = vec![0.0; n];
         sys.rhs(y, &mut f);

@@ -307,8 +307,15 @@ pub struct WalkReport {
     pub failure: Option<(usize, FailureMode, f64)>,
 }
 
+/// Strides [`walk`] reserves room for before the first stride (the report's walks have at
+/// most a few hundred); longer walks grow the list as they go.
+const WALK_PREALLOCATED_STRIDES: usize = 1024;
+
 /// Walk up to `steps` strides from `start`; stride `k` lands on ground lowered by
 /// `drops(k)` (m) (0 for level ground; a step-down experiment lowers one stride).
+///
+/// Bounded by `steps` strides, each by the integrator's step budget of `opts`; memory grows
+/// with the strides walked, not with `steps`.
 ///
 /// # Errors
 /// Integrator errors.
@@ -320,7 +327,9 @@ pub fn walk(
     opts: &CompliantOptions,
 ) -> Result<WalkReport> {
     let mut cur = start.clone();
-    let mut strides = Vec::with_capacity(steps);
+    // grows with the strides actually walked: `with_capacity(steps)` panicked ("capacity
+    // overflow") for `steps = usize::MAX` and aborted the process for 2·10⁹
+    let mut strides = Vec::with_capacity(steps.min(WALK_PREALLOCATED_STRIDES));
     for k in 0..steps {
         cur.next_ground = -drops(k);
         match walker.stride(&cur, opts)? {

@@ -373,10 +373,8 @@ impl CompliantWalker {
     /// restarts the integrator.
     ///
     /// # Errors
-    /// Integrator errors ([`crate::Error::Ode`]).
-    ///
-    /// # Panics
-    /// If `start.x.len() != DIM`.
+    /// Integrator errors ([`crate::Error::Ode`]); [`crate::Error::InvalidCount`] if
+    /// `start.x.len() != DIM`.
     pub fn stride(&self, start: &StrideStart, opts: &CompliantOptions) -> Result<CompliantOutcome> {
         Ok(self.stride_impl(start, opts, false)?.0)
     }
@@ -388,10 +386,8 @@ impl CompliantWalker {
     ///
     /// # Errors
     /// Integrator errors; [`crate::Error::Singular`] for an event crossed tangentially (zero
-    /// crossing speed: no saltation matrix).
-    ///
-    /// # Panics
-    /// If `start.x.len() != DIM`.
+    /// crossing speed: no saltation matrix); [`crate::Error::InvalidCount`] if
+    /// `start.x.len() != DIM`.
     pub fn stride_with_sensitivity(
         &self,
         start: &StrideStart,
@@ -406,7 +402,7 @@ impl CompliantWalker {
         opts: &CompliantOptions,
         sensitivity: bool,
     ) -> Result<(CompliantOutcome, Option<StrideSensitivity>)> {
-        assert_eq!(start.x.len(), DIM, "state length must be DIM");
+        crate::error::ensure_len("start state (length)", start.x.len(), DIM)?;
         let phi_min = self.arm_angle();
         let lay = Layout::of(self);
         let ny = lay.ny();
