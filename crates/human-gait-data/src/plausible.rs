@@ -206,3 +206,59 @@ pub const TIME: Plausible = Plausible {
 pub const MIN_FRAME_SPACING_S: f64 = 1e-3;
 /// Largest plausible frame spacing (s): 10 Hz.
 pub const MAX_FRAME_SPACING_S: f64 = 0.1;
+
+/// Checks the values `v` of one column (already in the crate's unit) against `q`: every value
+/// finite and in `[q.min, q.max]`, and `max − min ≥ q.min_span`. `line(i)` is the line of value
+/// `i` in the file, `column` the 1-based cell position.
+///
+/// # Errors
+/// [`Error::Implausible`](crate::Error::Implausible) naming the first value out of range,
+/// [`Error::ImplausibleSpan`](crate::Error::ImplausibleSpan) naming the row of the largest value.
+pub(crate) fn check_column(
+    q: &Plausible,
+    v: &[f64],
+    table: &str,
+    column: usize,
+    header: &dyn Fn() -> String,
+    line: &dyn Fn(usize) -> usize,
+) -> crate::Result<()> {
+    for (i, &x) in v.iter().enumerate() {
+        if !(x.is_finite() && q.min <= x && x <= q.max) {
+            return Err(crate::Error::Implausible {
+                table: table.to_owned(),
+                row: line(i),
+                column,
+                header: header(),
+                quantity: q.quantity,
+                value: x,
+                unit: q.unit,
+                min: q.min,
+                max: q.max,
+            });
+        }
+    }
+    if q.min_span > 0.0 && !v.is_empty() {
+        let (imax, hi) = v
+            .iter()
+            .copied()
+            .enumerate()
+            .fold(
+                (0, f64::NEG_INFINITY),
+                |a, (i, x)| if x > a.1 { (i, x) } else { a },
+            );
+        let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+        if hi - lo < q.min_span {
+            return Err(crate::Error::ImplausibleSpan {
+                table: table.to_owned(),
+                row: line(imax),
+                column,
+                header: header(),
+                quantity: q.quantity,
+                span: hi - lo,
+                min_span: q.min_span,
+                unit: q.unit,
+            });
+        }
+    }
+    Ok(())
+}

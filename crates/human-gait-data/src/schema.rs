@@ -23,6 +23,7 @@
 
 use crate::csv::{Record, parse, parse_f64};
 use crate::error::{Error, Result};
+use crate::plausible::{self, Plausible};
 use crate::record::{CycleRecord, GaitEvents, GaitRecord, JointSeries};
 
 /// Standard gravity (m/s²), to convert body weights to N/kg.
@@ -178,6 +179,39 @@ impl Parsed {
     fn optional(&self, name: &str) -> Result<Option<Vec<f64>>> {
         self.col(&[name]).map(|(c, _)| self.values(c)).transpose()
     }
+    /// Checks the converted values `v` of the column named one of `names` against `q`
+    /// (range and span, as for the Appendix A tables).
+    fn plausible(&self, names: &[&str], q: &Plausible, v: Vec<f64>) -> Result<Vec<f64>> {
+        let c = self.col(names).map_or(0, |x| x.0);
+        let header = || self.header[c].clone();
+        plausible::check_column(q, &v, &self.label, c + 1, &header, &|i| self.rows[i].line)?;
+        Ok(v)
+    }
+    fn optional_checked(&self, name: &str, q: &Plausible) -> Result<Option<Vec<f64>>> {
+        self.optional(name)?
+            .map(|v| self.plausible(&[name], q, v))
+            .transpose()
+    }
+    /// The time axis `time_s`, increasing, with a plausible sampling interval
+    /// ([`plausible::MIN_FRAME_SPACING_S`] … [`plausible::MAX_FRAME_SPACING_S`]).
+    fn time_axis(&self) -> Result<Vec<f64>> {
+        let t = self.axis("time_s")?;
+        let c = self.col(&["time_s"]).map_or(0, |x| x.0);
+        for (i, w) in t.windows(2).enumerate() {
+            let step = w[1] - w[0];
+            if !(plausible::MIN_FRAME_SPACING_S..=plausible::MAX_FRAME_SPACING_S).contains(&step) {
+                return Err(Error::ImplausibleFrameSpacing {
+                    table: self.label.clone(),
+                    row: self.rows[i + 1].line,
+                    column: c + 1,
+                    step_s: step,
+                    min_s: plausible::MIN_FRAME_SPACING_S,
+                    max_s: plausible::MAX_FRAME_SPACING_S,
+                });
+            }
+        }
+        Ok(t)
+    }
     fn axis(&self, name: &'static str) -> Result<Vec<f64>> {
         let (v, _) = self.required(&[name])?;
         let c = self.col(&[name]).map_or(0, |x| x.0);
@@ -199,37 +233,46 @@ impl Parsed {
         }
         Ok(v)
     }
-    fn angle(&self, joint: &str) -> Result<Vec<f64>> {
+    fn angle(&self, joint: &str, q: &Plausible) -> Result<Vec<f64>> {
         let (rad, deg) = (format!("{joint}_rad"), format!("{joint}_deg"));
-        let (v, n) = self.required(&[rad.as_str(), deg.as_str()])?;
+        let names = [rad.as_str(), deg.as_str()];
+        let (v, n) = self.required(&names)?;
         let s = if n.ends_with("_deg") {
             std::f64::consts::PI / 180.0
         } else {
             1.0
         };
-        Ok(v.into_iter().map(|x| x * s).collect())
+        self.plausible(&names, q, v.into_iter().map(|x| x * s).collect())
     }
     fn joints(&self) -> Result<(JointSeries, JointSeries)> {
+        let (moment, power) = (&plausible::MOMENT, &plausible::POWER);
         Ok((
             JointSeries {
-                angle_rad: self.angle("knee_flexion")?,
-                moment_n_m_per_kg: self.optional("knee_moment_n_m_per_kg")?,
-                power_w_per_kg: self.optional("knee_power_w_per_kg")?,
+                angle_rad: self.angle("knee_flexion", &plausible::KNEE_ANGLE)?,
+                moment_n_m_per_kg: self.optional_checked("knee_moment_n_m_per_kg", moment)?,
+                power_w_per_kg: self.optional_checked("knee_power_w_per_kg", power)?,
             },
             JointSeries {
-                angle_rad: self.angle("ankle_dorsiflexion")?,
-                moment_n_m_per_kg: self.optional("ankle_moment_n_m_per_kg")?,
-                power_w_per_kg: self.optional("ankle_power_w_per_kg")?,
+                angle_rad: self.angle("ankle_dorsiflexion", &plausible::ANKLE_ANGLE)?,
+                moment_n_m_per_kg: self.optional_checked("ankle_moment_n_m_per_kg", moment)?,
+                power_w_per_kg: self.optional_checked("ankle_power_w_per_kg", power)?,
             },
         ))
     }
     fn grf(&self) -> Result<Option<Vec<f64>>> {
-        if let Some(v) = self.optional("vertical_grf_n_per_kg")? {
+        let q = &plausible::VERTICAL_GRF;
+        if let Some(v) = self.optional_checked("vertical_grf_n_per_kg", q)? {
             return Ok(Some(v));
         }
-        Ok(self
-            .optional("grf_y_BW")?
-            .map(|v| v.into_iter().map(|x| x * STANDARD_GRAVITY).collect()))
+        self.optional("grf_y_BW")?
+            .map(|v| {
+                self.plausible(
+                    &["grf_y_BW"],
+                    q,
+                    v.into_iter().map(|x| x * STANDARD_GRAVITY).collect(),
+                )
+            })
+            .transpose()
     }
     fn need(&self, v: Option<f64>, key: &'static str) -> Result<f64> {
         v.ok_or(Error::MissingMetadata {
@@ -244,8 +287,10 @@ impl Parsed {
 /// # Errors
 /// [`Error::InvalidMetadata`], [`Error::MissingMetadata`] (mass, stride time),
 /// [`Error::MissingHeader`], [`Error::MissingColumn`], [`Error::MissingValue`],
-/// [`Error::NonNumeric`], [`Error::NonMonotonicTime`] (with row and column), and the errors of
-/// [`CycleRecord::new`].
+/// [`Error::NonNumeric`], [`Error::NonMonotonicTime`] (with row and column),
+/// [`Error::Implausible`] / [`Error::ImplausibleSpan`] for a column outside the walking ranges
+/// of [`crate::plausible`] (knee, ankle, moments, powers, vertical GRF, after conversion to the
+/// crate's units), and the errors of [`CycleRecord::new`].
 ///
 /// # Examples
 /// ```
@@ -278,12 +323,13 @@ pub fn read_cycle_csv(label: &str, text: &str, defaults: &CsvMeta) -> Result<Cyc
 /// Reads a per-time file (first column `time_s`).
 ///
 /// # Errors
-/// As [`read_cycle_csv`], with `heel_strike_s` and `next_heel_strike_s` required, plus the
-/// errors of [`GaitRecord::new`].
+/// As [`read_cycle_csv`], with `heel_strike_s` and `next_heel_strike_s` required, plus
+/// [`Error::ImplausibleFrameSpacing`] for a `time_s` step outside 1 ms … 0.1 s and the errors
+/// of [`GaitRecord::new`].
 pub fn read_time_csv(label: &str, text: &str, defaults: &CsvMeta) -> Result<GaitRecord> {
     let p = split(label, text)?;
     let meta = p.meta.or(defaults);
-    let t = p.axis("time_s")?;
+    let t = p.time_axis()?;
     let (knee, ankle) = p.joints()?;
     let events = GaitEvents {
         heel_strike_s: p.need(meta.heel_strike_s, "heel_strike_s")?,

@@ -279,44 +279,7 @@ impl HeaderTable {
                     accepted: q.dimension.accepted(),
                 })?;
         let v: Vec<f64> = raw.iter().map(|x| x * factor).collect();
-        for (i, &x) in v.iter().enumerate() {
-            if !(x.is_finite() && q.min <= x && x <= q.max) {
-                return Err(Error::Implausible {
-                    table: self.label.clone(),
-                    row: self.rows[i].line,
-                    column: c + 1,
-                    header: header(),
-                    quantity: q.quantity,
-                    value: x,
-                    unit: q.unit,
-                    min: q.min,
-                    max: q.max,
-                });
-            }
-        }
-        if q.min_span > 0.0 && !v.is_empty() {
-            let (imax, hi) =
-                v.iter()
-                    .copied()
-                    .enumerate()
-                    .fold(
-                        (0, f64::NEG_INFINITY),
-                        |a, (i, x)| if x > a.1 { (i, x) } else { a },
-                    );
-            let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
-            if hi - lo < q.min_span {
-                return Err(Error::ImplausibleSpan {
-                    table: self.label.clone(),
-                    row: self.rows[imax].line,
-                    column: c + 1,
-                    header: header(),
-                    quantity: q.quantity,
-                    span: hi - lo,
-                    min_span: q.min_span,
-                    unit: q.unit,
-                });
-            }
-        }
+        crate::plausible::check_column(q, &v, &self.label, c + 1, &header, &|i| self.rows[i].line)?;
         Ok(v)
     }
 

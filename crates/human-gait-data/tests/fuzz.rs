@@ -294,14 +294,21 @@ proptest! {
         }
     }
 
-    /// The CSV writer and reader round-trip any valid cycle exactly (shortest round-trip
-    /// formatting of every f64, subnormals and 1e308 included).
+    /// The CSV writer and reader round-trip every valid cycle whose values are plausible
+    /// walking data exactly (shortest round-trip formatting of every f64, subnormals included);
+    /// the reader rejects the others (values such as 1e308, or too small a span) with a located
+    /// `Implausible` / `ImplausibleSpan` error.
     #[test]
     fn csv_round_trip_is_exact(c in cycle()) {
         let Ok(c) = c else { return Ok(()) };
         let text = write_cycle_csv(&c);
-        let back = read_cycle_csv("round trip", &text, &CsvMeta::default());
-        prop_assert_eq!(back.ok(), Some(c));
+        match read_cycle_csv("round trip", &text, &CsvMeta::default()) {
+            Ok(back) => prop_assert_eq!(back, c),
+            Err(e) => prop_assert!(
+                matches!(e, Error::Implausible { row, .. } | Error::ImplausibleSpan { row, .. } if row > 0),
+                "{e:?}"
+            ),
+        }
     }
 
     /// Time records: a typed error or a finite record; resampling and derivatives are typed

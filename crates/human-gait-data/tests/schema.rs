@@ -71,8 +71,23 @@ fn errors_name_row_and_column() {
 
 #[test]
 fn time_files_need_both_heel_strikes() {
-    let text = "# body_mass_kg = 70\n# heel_strike_s = 0.1\n\
-time_s,knee_flexion_rad,ankle_dorsiflexion_rad\n0,0,0\n0.5,0.2,0.1\n1.0,0.1,0\n1.5,0,0\n";
+    // 31 frames at 20 Hz over 1.5 s; knee and ankle span 0.8 and 0.4 rad (plausible walking)
+    let rows: String = (0..=30)
+        .map(|i| {
+            let phase = f64::from(i) / 30.0 * std::f64::consts::TAU;
+            format!(
+                "{},{},{}\n",
+                f64::from(i) / 20.0,
+                0.4 - 0.4 * phase.cos(),
+                0.2 * phase.sin()
+            )
+        })
+        .collect();
+    let text = format!(
+        "# body_mass_kg = 70\n# heel_strike_s = 0.1\n\
+time_s,knee_flexion_rad,ankle_dorsiflexion_rad\n{rows}"
+    );
+    let text = text.as_str();
     assert!(matches!(
         read_time_csv("t", text, &CsvMeta::default()),
         Err(Error::MissingMetadata {
@@ -90,6 +105,50 @@ time_s,knee_flexion_rad,ankle_dorsiflexion_rad\n0,0,0\n0.5,0.2,0.1\n1.0,0.1,0\n1
     assert!(matches!(
         read_time_csv("t", &late, &CsvMeta::default()),
         Err(Error::EventOutOfOrder { .. })
+    ));
+}
+
+/// The per-time reader checks the sampling interval and the walking ranges, naming the line.
+#[test]
+fn time_files_are_checked_for_meaning() {
+    let head = "# body_mass_kg = 70\n# heel_strike_s = 0.0\n# next_heel_strike_s = 1.0\n\
+time_s,knee_flexion_deg,ankle_dorsiflexion_deg\n";
+    let rows = |dt: f64, knee_scale: f64| -> String {
+        (0..=20)
+            .map(|i| {
+                let phase = f64::from(i) / 20.0 * std::f64::consts::TAU;
+                format!(
+                    "{},{},{}\n",
+                    f64::from(i) * dt,
+                    knee_scale * (1.0 - phase.cos()),
+                    8.0 * phase.sin()
+                )
+            })
+            .collect()
+    };
+    let good = format!("{head}{}", rows(0.05, 30.0));
+    assert!(read_time_csv("t", &good, &CsvMeta::default()).is_ok());
+    // 0.5 s between frames: not a motion-capture sampling interval (line 6: the second frame)
+    let sparse = format!("{head}{}", rows(0.5, 30.0));
+    assert!(matches!(
+        read_time_csv("t", &sparse, &CsvMeta::default()),
+        Err(Error::ImplausibleFrameSpacing {
+            row: 6,
+            column: 1,
+            ..
+        })
+    ));
+    // knee angles in radians under a `_deg` header span 0.6° instead of 34°
+    let radians = format!("{head}{}", rows(0.05, 0.3));
+    assert!(matches!(
+        read_time_csv("t", &radians, &CsvMeta::default()),
+        Err(Error::ImplausibleSpan { column: 2, .. })
+    ));
+    // a knee flexion of 200°
+    let wild = format!("{head}{}", rows(0.05, 100.0));
+    assert!(matches!(
+        read_time_csv("t", &wild, &CsvMeta::default()),
+        Err(Error::Implausible { column: 2, .. })
     ));
 }
 
