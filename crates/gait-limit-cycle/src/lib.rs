@@ -39,6 +39,9 @@ pub use passivity::{
     Adaptation, CriticalGain, CrossingKind, KYP_TOL, LurieOscillator, MAX_LTI_ENTRY, PassiveLti,
 };
 pub use phs_core::ode::Direction;
+/// The nalgebra this crate's API uses (its matrices and vectors), so that a dependent crate
+/// needs no version-matched nalgebra of its own: `use gait_limit_cycle::nalgebra::DVector;`.
+pub use nalgebra;
 pub use poincare::{
     FD_STEP, FixedPoint, FixedPointOptions, Iterated, JacobianMethod, MapOutcome, Periodicity,
     PoincareMap, SectionChart, StrideMap, detect_period, find_fixed_point, sorted_eigenvalues,

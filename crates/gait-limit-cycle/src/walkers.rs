@@ -342,12 +342,13 @@ impl CompassParams {
     }
 
     /// The report's walker (§2.2.1): M = 3 kg, m = 0.1 kg, L = 0.7 m, r = 0.05 m,
-    /// g = 9.81 m/s², on slope `slope_rad`.
+    /// g = [`phs_core::STANDARD_GRAVITY`] = 9.806 65 m/s² (the report prints no value of g), on
+    /// slope `slope_rad`.
     ///
     /// # Errors
     /// As [`Self::new`] (for the slope).
     pub fn report_d5_1(slope_rad: f64) -> Result<Self> {
-        Self::new(3.0, 0.1, 0.7, 0.05, 9.81, slope_rad)
+        Self::new(3.0, 0.1, 0.7, 0.05, phs_core::STANDARD_GRAVITY, slope_rad)
     }
 }
 

@@ -57,7 +57,7 @@ fn static_penetration_is_three_times_the_printed_value() {
     let z = settle(&p.contact, p.hip_mass + p.foot_mass, stance_load);
     // 0.2 s of settling with time constant m/(λ z) ≈ 2 ms: the transient is gone to round-off;
     // RK4 at 1e-7 s is exact to 1e-12 here. 1e-9 relative.
-    let derived = 3.1 * 9.81 / 1e6;
+    let derived = (p.hip_mass + p.foot_mass) * p.gravity / 1e6; // (M + m) g / K, K = 10⁶ N/m
     assert!((z - derived).abs() <= 1e-9 * derived, "z = {z:e}");
     // the printed 1e-5 m is 3× too small as a value ...
     assert!(z / 1e-5 > 3.0);
@@ -65,7 +65,9 @@ fn static_penetration_is_three_times_the_printed_value() {
     assert_eq!(z.log10().round(), -5.0);
     // the stiffness that gives 1e-5 m under the stance load
     let k_needed = stance_load / 1e-5;
-    assert!((k_needed / 3.0411e6 - 1.0).abs() < 1e-4);
+    // 3.04·10⁶ N/m as the erratum states it (3.1 kg · 9.806 65 m/s² / 10⁻⁵ m = 3.0401·10⁶ N/m),
+    // to half a unit of its last digit
+    assert!((k_needed - 3.04e6).abs() <= 0.005e6);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -23,32 +23,14 @@ use gait_limit_cycle::{
     step_down_robustness, stride_trajectory,
 };
 use nalgebra::{DMatrix, DVector};
+use phs_core::STANDARD_GRAVITY;
 use phs_core::ode::SolverOptions;
+use phs_core::testing::{all_finite as finite, deterministic, wild_f64 as wild};
 use proptest::prelude::*;
 
+/// Deterministic: fixed seed, no persistence files.
 fn config(cases: u32) -> ProptestConfig {
-    ProptestConfig {
-        cases,
-        // deterministic: fixed seed, no persistence files
-        failure_persistence: None,
-        rng_algorithm: prop::test_runner::RngAlgorithm::ChaCha,
-        rng_seed: prop::test_runner::RngSeed::Fixed(0x6a17_f022),
-        ..ProptestConfig::default()
-    }
-}
-
-/// Any f64, with the troublesome classes over-represented.
-fn wild() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        3 => -10.0..10.0f64,
-        1 => Just(0.0),
-        1 => Just(-0.0),
-        1 => Just(1.0),
-        1 => prop_oneof![Just(f64::MAX), Just(f64::MIN), Just(1e308), Just(-1e300), Just(1e154)],
-        1 => prop_oneof![Just(f64::MIN_POSITIVE), Just(5e-324), Just(1e-310), Just(-1e-200)],
-        1 => prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)],
-        1 => any::<f64>(),
-    ]
+    deterministic(cases, 0x6a17_f022)
 }
 
 /// A small positive tolerance, sometimes wild.
@@ -61,9 +43,6 @@ fn count() -> impl Strategy<Value = usize> {
     prop_oneof![6 => 0usize..6, 1 => Just(usize::MAX)]
 }
 
-fn finite(v: &[f64]) -> bool {
-    v.iter().all(|x| x.is_finite())
-}
 fn finite_m(m: &DMatrix<f64>) -> bool {
     finite(m.as_slice())
 }
@@ -183,7 +162,7 @@ proptest! {
             if let Ok(w2) = w.with_ground_drop(b) { prop_assert!(w2.gamma() == w.gamma()); }
         }
         prop_assert!(min_strike_angle(a).is_nan() == a.is_nan() || min_strike_angle(a) >= 1e-3);
-        if let Ok(p) = CompassParams::new(a.abs(), b.abs(), c.abs(), d, 9.81, 0.01) {
+        if let Ok(p) = CompassParams::new(a.abs(), b.abs(), c.abs(), d, STANDARD_GRAVITY, 0.01) {
             prop_assert!(finite(&[p.hip_mass, p.foot_mass, p.leg_length, p.foot_radius]));
             prop_assert!(p.foot_radius >= 0.0 && p.foot_radius < p.leg_length);
             let w = CompassWalker::new(p);

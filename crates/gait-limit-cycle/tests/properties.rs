@@ -7,6 +7,7 @@ use gait_limit_cycle::{
     continue_branch, detect_period, saltation, simulate_stride,
 };
 use nalgebra::DMatrix;
+use phs_core::STANDARD_GRAVITY;
 use proptest::prelude::*;
 
 fn config() -> ProptestConfig {
@@ -35,7 +36,7 @@ proptest! {
         hip in 0.5..10.0f64, foot in 0.01..2.0f64, len in 0.3..1.5f64, rad in 0.0..0.2f64,
         th in -0.4..-0.05f64, dphi in -0.1..0.1f64, thd in -3.0..-0.1f64, phd in -2.0..2.0f64,
     ) {
-        let c = CompassWalker::new(CompassParams::new(hip, foot, len, rad, 9.81, 0.01).unwrap());
+        let c = CompassWalker::new(CompassParams::new(hip, foot, len, rad, STANDARD_GRAVITY, 0.01).unwrap());
         let x = [th, 2.0 * th + dphi, thd, phd];
         let before = c.angular_momentum_about(&x, c.swing_contact_point(&x));
         let mut xp = [0.0; 4];

@@ -7,6 +7,7 @@ use gait_limit_cycle::{
     HybridSystem, PoincareMap, SectionChart, SimplestWalker, StrideMap, StrideOptions,
     StrideOutcome, find_fixed_point, simulate_stride, stride_trajectory,
 };
+use phs_core::STANDARD_GRAVITY;
 
 /// Garcia et al. (1998), γ = 0.009: long-period (stable) and short-period (unstable) gaits,
 /// printed with 9 decimals.
@@ -192,11 +193,11 @@ fn falls_are_outcomes_and_bad_parameters_are_errors() {
     }
     assert!(SimplestWalker::new(2.0).is_err());
     assert!(SimplestWalker::new(f64::NAN).is_err());
-    assert!(CompassParams::new(0.0, 0.1, 0.7, 0.05, 9.81, 0.01).is_err());
-    assert!(CompassParams::new(3.0, -0.1, 0.7, 0.05, 9.81, 0.01).is_err());
-    assert!(CompassParams::new(3.0, 0.1, 0.0, 0.05, 9.81, 0.01).is_err());
-    assert!(CompassParams::new(3.0, 0.1, 0.7, 0.8, 9.81, 0.01).is_err());
-    assert!(CompassParams::new(3.0, 0.1, 0.7, 0.05, 9.81, -1.6).is_err());
+    assert!(CompassParams::new(0.0, 0.1, 0.7, 0.05, STANDARD_GRAVITY, 0.01).is_err());
+    assert!(CompassParams::new(3.0, -0.1, 0.7, 0.05, STANDARD_GRAVITY, 0.01).is_err());
+    assert!(CompassParams::new(3.0, 0.1, 0.0, 0.05, STANDARD_GRAVITY, 0.01).is_err());
+    assert!(CompassParams::new(3.0, 0.1, 0.7, 0.8, STANDARD_GRAVITY, 0.01).is_err());
+    assert!(CompassParams::new(3.0, 0.1, 0.7, 0.05, STANDARD_GRAVITY, -1.6).is_err());
     assert!(StrideOptions::new(0.0, 1e-10, 10.0).is_err());
     assert!(StrideOptions::new(1e-8, -1.0, 10.0).is_err());
     assert!(StrideOptions::new(1e-8, 1e-10, 0.0).is_err());

@@ -27,22 +27,8 @@ use serde_json::{Value, json};
 /// Timestep written into the documents (MuJoCo's default); it does not enter `mj_forward`.
 const TIMESTEP: f64 = 0.002;
 
-/// SplitMix64: a seeded stream of uniform numbers in [−1, 1).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-    fn vec(&mut self, n: usize, scale: f64) -> Vec<f64> {
-        (0..n).map(|_| scale * self.next()).collect()
-    }
-}
+/// The workspace's seeded generator (uniform numbers in [−1, 1) by `symmetric`).
+use phs_core::rng::SeededRng as Rng;
 
 /// A branched tree of revolute and prismatic joints with rotated frames and oblique axes.
 fn oblique_tree(floating: bool) -> Result<Multibody, hexapod_cpg::Error> {
@@ -108,7 +94,7 @@ fn oblique_tree(floating: bool) -> Result<Multibody, hexapod_cpg::Error> {
                 6.0,
             )?,
         ],
-        Vector3::new(0.0, 0.0, -9.81),
+        Vector3::new(0.0, 0.0, -hexapod_cpg::STANDARD_GRAVITY),
     )
 }
 
@@ -119,16 +105,16 @@ fn random_state(mb: &Multibody, rng: &mut Rng) -> (Vec<f64>, Vec<f64>) {
         .bodies()
         .iter()
         .map(|b| match b.kind {
-            JointKind::Revolute => 0.6 * rng.next(),
-            JointKind::Prismatic => 0.02 * rng.next(),
+            JointKind::Revolute => 0.6 * rng.symmetric(),
+            JointKind::Prismatic => 0.02 * rng.symmetric(),
         })
         .collect();
-    let axis = Vector3::new(rng.next(), rng.next(), rng.next()) * 3.0;
+    let axis = Vector3::new(rng.symmetric(), rng.symmetric(), rng.symmetric()) * 3.0;
     let x_wb = Isometry3::from_parts(
-        Translation3::new(rng.next(), rng.next(), rng.next()),
+        Translation3::new(rng.symmetric(), rng.symmetric(), rng.symmetric()),
         UnitQuaternion::from_scaled_axis(axis),
     );
-    (mb.position(&x_wb, &q), rng.vec(mb.nv(), 2.0))
+    (mb.position(&x_wb, &q), rng.symmetric_vec(mb.nv(), 2.0))
 }
 
 fn state_json(mb: &Multibody, rng: &mut Rng) -> Result<Value, hexapod_cpg::Error> {
@@ -171,7 +157,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mb = oblique_tree(floating)?;
         models.push((name.into(), mb.to_mjcf(name, TIMESTEP)?, mb));
     }
-    let mut rng = Rng(0x6d75_6a6f_636f);
+    let mut rng = Rng::new(0x6d75_6a6f_636f);
     let mut out = Vec::new();
     for (name, mjcf, mb) in &models {
         let s: Result<Vec<Value>, _> = (0..states).map(|_| state_json(mb, &mut rng)).collect();

@@ -28,22 +28,8 @@ use hexapod_cpg::{
 use nalgebra::{Isometry3, Matrix3, Point3, Translation3, Unit, UnitQuaternion, Vector3, Vector6};
 use serde_json::{Value, json};
 
-/// SplitMix64: a seeded stream of uniform numbers in [−1, 1).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-    fn vec(&mut self, n: usize, scale: f64) -> Vec<f64> {
-        (0..n).map(|_| scale * self.next()).collect()
-    }
-}
+/// The workspace's seeded generator (uniform numbers in [−1, 1) by `symmetric`).
+use phs_core::rng::SeededRng as Rng;
 
 /// A branched tree of revolute and prismatic joints with rotated frames and oblique axes.
 fn oblique_tree(floating: bool) -> Result<Multibody, hexapod_cpg::Error> {
@@ -109,7 +95,7 @@ fn oblique_tree(floating: bool) -> Result<Multibody, hexapod_cpg::Error> {
                 6.0,
             )?,
         ],
-        Vector3::new(0.0, 0.0, -9.81),
+        Vector3::new(0.0, 0.0, -hexapod_cpg::STANDARD_GRAVITY),
     )
 }
 
@@ -158,24 +144,24 @@ fn random_state(mb: &Multibody, rng: &mut Rng) -> (Vec<f64>, Vec<f64>) {
         .bodies()
         .iter()
         .map(|b| match b.kind {
-            JointKind::Revolute => 0.6 * rng.next(),
-            JointKind::Prismatic => 0.02 * rng.next(),
+            JointKind::Revolute => 0.6 * rng.symmetric(),
+            JointKind::Prismatic => 0.02 * rng.symmetric(),
         })
         .collect();
-    let axis = Vector3::new(rng.next(), rng.next(), rng.next()) * 3.0;
+    let axis = Vector3::new(rng.symmetric(), rng.symmetric(), rng.symmetric()) * 3.0;
     let x_wb = Isometry3::from_parts(
-        Translation3::new(rng.next(), rng.next(), rng.next()),
+        Translation3::new(rng.symmetric(), rng.symmetric(), rng.symmetric()),
         UnitQuaternion::from_scaled_axis(axis),
     );
-    (mb.position(&x_wb, &q), rng.vec(mb.nv(), 2.0))
+    (mb.position(&x_wb, &q), rng.symmetric_vec(mb.nv(), 2.0))
 }
 
 fn state_json(mb: &Multibody, rng: &mut Rng) -> Result<Value, hexapod_cpg::Error> {
     let (pos, vel) = random_state(mb, rng);
-    let tau = rng.vec(mb.nv(), 1.0);
-    let acc_in = rng.vec(mb.nv(), 5.0);
+    let tau = rng.symmetric_vec(mb.nv(), 1.0);
+    let acc_in = rng.symmetric_vec(mb.nv(), 5.0);
     let mut f_ext: Vec<Vector6<f64>> = (0..mb.body_count())
-        .map(|_| Vector6::from_column_slice(&rng.vec(6, 1.0)))
+        .map(|_| Vector6::from_column_slice(&rng.symmetric_vec(6, 1.0)))
         .collect();
     if !mb.is_floating() {
         f_ext[0] = Vector6::zeros(); // body 0 is the world
@@ -228,7 +214,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     models.push(("oblique tree, floating base".into(), oblique_tree(true)?));
     models.push(("oblique tree, fixed base".into(), oblique_tree(false)?));
-    let mut rng = Rng(0x5eed_f00d);
+    let mut rng = Rng::new(0x5eed_f00d);
     let mut out = Vec::new();
     for (name, mb) in &models {
         let mut m = model_json(name, mb)?;

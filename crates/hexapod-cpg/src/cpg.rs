@@ -8,8 +8,8 @@ use phs_core::ode::{
 
 use crate::error::{in_range, non_negative, positive};
 use crate::gait::{Gait, LEG_COUNT, wrap_angle};
-use crate::rng::SplitMix64;
 use crate::{Error, Result};
+use phs_core::rng::SeededRng;
 
 /// Largest state dimension of a [`Cpg`] of any [`OscillatorModel`] (stack scratch size).
 pub(crate) const MAX_CPG_DIM: usize = 32;
@@ -398,14 +398,15 @@ impl Cpg {
     }
 
     /// A seeded random state: phases uniform in `[0, 2π)`, amplitudes uniform in
-    /// `[0.05 R, R]` (R of the command).
+    /// `[0.05 R, R)` (R of the command), drawn leg by leg by [`SeededRng::new`]`(seed)`: the
+    /// same state for the same seed on every machine.
     pub fn random_initial_state(&self, seed: u64) -> Vec<f64> {
-        let mut rng = SplitMix64::new(seed);
+        let mut rng = SeededRng::new(seed);
         let mut phases = [0.0; LEG_COUNT];
         let mut amps = [0.0; LEG_COUNT];
         for i in 0..LEG_COUNT {
-            phases[i] = TAU * rng.next_f64();
-            amps[i] = self.command.amplitude_rad * (0.05 + 0.95 * rng.next_f64());
+            phases[i] = TAU * rng.uniform();
+            amps[i] = self.command.amplitude_rad * (0.05 + 0.95 * rng.uniform());
         }
         // Finite and positive by construction: no validation needed.
         self.build_state(&phases, &amps)

@@ -167,7 +167,7 @@ pub struct HexapodParams {
     pub servo: ServoParams,
     /// Foot contact.
     pub contact: ContactParams,
-    /// Gravity (m/s²), default 9.81; must be > 0 (the specific resistance divides by m g d).
+    /// Gravity (m/s²), default [`crate::STANDARD_GRAVITY`] = 9.806 65; must be > 0 (the specific resistance divides by m g d).
     pub gravity: f64,
 }
 

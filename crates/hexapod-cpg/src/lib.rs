@@ -7,7 +7,6 @@ mod gait;
 mod hexapod;
 mod mjcf;
 mod multibody;
-mod rng;
 
 pub use cpg::{
     Coupling, Cpg, CpgCommand, CpgParams, HipMap, HipTarget, OscillatorModel, OscillatorOutput,
@@ -24,3 +23,7 @@ pub use multibody::{
     Base, Body, DynamicsWorkspace, Energy, Expressed, JointKind, JointSpring, Kinematics,
     Multibody, RigidInertia, STANDARD_GRAVITY,
 };
+
+/// The nalgebra this crate's API uses (its matrices and vectors), so that a dependent crate
+/// needs no version-matched nalgebra of its own: `use hexapod_cpg::nalgebra::Vector3;`.
+pub use nalgebra;

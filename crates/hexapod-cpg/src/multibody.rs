@@ -16,8 +16,9 @@ use crate::{Error, Result};
 mod algorithms;
 pub use algorithms::{DynamicsWorkspace, Energy, Expressed};
 
-/// Standard gravity (m/s²).
-pub const STANDARD_GRAVITY: f64 = 9.81;
+/// Standard gravity g₀ = 9.806 65 m/s², the default gravity of [`crate::HexapodParams`] (the one
+/// value of the workspace, [`phs_core::STANDARD_GRAVITY`]).
+pub use phs_core::STANDARD_GRAVITY;
 
 /// Iteration bound of the eigenvalue problem that checks a rotational inertia (3×3: a few
 /// sweeps converge; the bound only stops a pathological input).

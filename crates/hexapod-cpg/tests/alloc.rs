@@ -44,7 +44,7 @@ fn pendulum_chain() -> Multibody {
             body(1, JointKind::Prismatic, Vector3::z()),
             body(2, JointKind::Revolute, Vector3::x()),
         ],
-        Vector3::new(0.0, 0.0, -9.81),
+        Vector3::new(0.0, 0.0, -hexapod_cpg::STANDARD_GRAVITY),
     )
     .unwrap()
 }

@@ -17,35 +17,16 @@ use hexapod_cpg::{
 };
 use nalgebra::{Isometry3, Matrix3, Unit, Vector3, Vector6};
 use phs_core::ode::{Method, NoEvents, OdeSystem, Record, SolverOptions, solve};
+use phs_core::testing::{all_finite, deterministic, wild_f64 as wild};
 use proptest::prelude::*;
 
 /// Step budget of every integration: enough for the benign short cases, small enough that a
 /// case that would take long (huge stiffness, tiny steps) ends in `TooManySteps` fast.
 const MAX_STEPS: usize = 300;
 
+/// Deterministic: fixed seed, no persistence files.
 fn config(cases: u32) -> ProptestConfig {
-    ProptestConfig {
-        cases,
-        // deterministic: fixed seed, no persistence files
-        failure_persistence: None,
-        rng_algorithm: prop::test_runner::RngAlgorithm::ChaCha,
-        rng_seed: prop::test_runner::RngSeed::Fixed(0x4e8a_9c61),
-        ..ProptestConfig::default()
-    }
-}
-
-/// Any f64, with the troublesome classes over-represented.
-fn wild() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        3 => -10.0..10.0f64,
-        1 => Just(0.0),
-        1 => Just(-0.0),
-        1 => Just(1.0),
-        1 => prop_oneof![Just(f64::MAX), Just(f64::MIN), Just(1e308), Just(-1e300), Just(1e154)],
-        1 => prop_oneof![Just(f64::MIN_POSITIVE), Just(5e-324), Just(1e-310), Just(-1e-200)],
-        1 => prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)],
-        1 => any::<f64>(),
-    ]
+    deterministic(cases, 0x4e8a_9c61)
 }
 
 /// Mostly an ordinary value in `[lo, hi]`, sometimes a wild one: so that cases with several
@@ -81,10 +62,6 @@ fn gait() -> impl Strategy<Value = Gait> {
 
 fn concept() -> impl Strategy<Value = LegConcept> {
     prop::sample::select(LegConcept::ALL.to_vec())
-}
-
-fn all_finite(v: &[f64]) -> bool {
-    v.iter().all(|x| x.is_finite())
 }
 
 fn solver_opts() -> SolverOptions {

@@ -212,7 +212,7 @@ fn fixed_tree() -> Multibody {
             link(0, JointKind::Revolute, Vector3::y(), 3.0),
             link(1, JointKind::Revolute, Vector3::x(), 4.0),
         ],
-        Vector3::new(0.0, 0.0, -9.81),
+        Vector3::new(0.0, 0.0, -hexapod_cpg::STANDARD_GRAVITY),
     )
     .unwrap()
 }

@@ -8,7 +8,7 @@ use hexapod_cpg::{Base, Body, JointKind, JointSpring, Multibody, RigidInertia};
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use phs_core::ode::{Direction, EventFn, FnSystem, Method, NoEvents, Record, SolverOptions, solve};
 
-const G: f64 = 9.81;
+const G: f64 = hexapod_cpg::STANDARD_GRAVITY;
 /// rtol 1e-11 over a few seconds: global errors ~1e-9 relative.
 fn opts() -> SolverOptions {
     SolverOptions::new(1e-11, 1e-13).unwrap()

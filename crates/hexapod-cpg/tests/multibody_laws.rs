@@ -34,22 +34,8 @@ const FD_TOL: f64 = 1e-7;
 /// Step of the central differences (s along the velocity direction).
 const H: f64 = 1e-5;
 
-/// SplitMix64: a seeded stream of uniform numbers in [−1, 1).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-    fn vec(&mut self, n: usize, scale: f64) -> Vec<f64> {
-        (0..n).map(|_| scale * self.next()).collect()
-    }
-}
+/// The workspace's seeded generator (uniform numbers in [−1, 1) by `symmetric`).
+use phs_core::rng::SeededRng as Rng;
 
 fn hexapod(concept: LegConcept) -> Hexapod {
     Hexapod::new(
@@ -133,7 +119,7 @@ fn oblique_tree(base: bool) -> Multibody {
                 Vector3::new(0.05, 0.0, -0.1),
             ),
         ],
-        Vector3::new(0.0, 0.0, -9.81),
+        Vector3::new(0.0, 0.0, -hexapod_cpg::STANDARD_GRAVITY),
     )
     .unwrap()
 }
@@ -161,17 +147,17 @@ fn random_state(mb: &Multibody, rng: &mut Rng) -> (Vec<f64>, Vec<f64>) {
         .bodies()
         .iter()
         .map(|b| match b.kind {
-            JointKind::Revolute => 0.6 * rng.next(),
-            JointKind::Prismatic => 0.02 * rng.next(),
+            JointKind::Revolute => 0.6 * rng.symmetric(),
+            JointKind::Prismatic => 0.02 * rng.symmetric(),
         })
         .collect();
-    let axis = Vector3::new(rng.next(), rng.next(), rng.next());
+    let axis = Vector3::new(rng.symmetric(), rng.symmetric(), rng.symmetric());
     let x_wb = Isometry3::from_parts(
-        Translation3::new(rng.next(), rng.next(), rng.next()),
+        Translation3::new(rng.symmetric(), rng.symmetric(), rng.symmetric()),
         UnitQuaternion::from_scaled_axis(axis * 3.0),
     );
     let pos = mb.position(&x_wb, &q);
-    let vel = rng.vec(mb.nv(), 2.0);
+    let vel = rng.symmetric_vec(mb.nv(), 2.0);
     (pos, vel)
 }
 
@@ -181,13 +167,13 @@ fn amax(v: &[f64]) -> f64 {
 
 fn random_wrenches(mb: &Multibody, rng: &mut Rng) -> Vec<Vector6<f64>> {
     (0..mb.body_count())
-        .map(|_| Vector6::from_column_slice(&rng.vec(6, 1.0)))
+        .map(|_| Vector6::from_column_slice(&rng.symmetric_vec(6, 1.0)))
         .collect()
 }
 
 #[test]
 fn mass_matrix_is_symmetric_positive_definite_and_inverts_the_aba() {
-    let mut rng = Rng(1);
+    let mut rng = Rng::new(1);
     for (name, mb) in models() {
         for _ in 0..STATES {
             let (pos, _) = random_state(&mb, &mut rng);
@@ -220,11 +206,11 @@ fn mass_matrix_is_symmetric_positive_definite_and_inverts_the_aba() {
 
 #[test]
 fn inverse_dynamics_inverts_the_articulated_body_algorithm() {
-    let mut rng = Rng(2);
+    let mut rng = Rng::new(2);
     for (name, mb) in models() {
         for _ in 0..STATES {
             let (pos, vel) = random_state(&mb, &mut rng);
-            let tau = rng.vec(mb.nv(), 1.0);
+            let tau = rng.symmetric_vec(mb.nv(), 1.0);
             let f_ext = random_wrenches(&mb, &mut rng);
             let acc = mb.accelerations(&pos, &vel, &tau, &f_ext).unwrap();
             let back = mb
@@ -242,11 +228,11 @@ fn inverse_dynamics_inverts_the_articulated_body_algorithm() {
 
 #[test]
 fn mass_matrix_times_acceleration_plus_bias_is_inverse_dynamics() {
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     for (name, mb) in models() {
         for _ in 0..STATES {
             let (pos, vel) = random_state(&mb, &mut rng);
-            let acc = DVector::from_vec(rng.vec(mb.nv(), 5.0));
+            let acc = DVector::from_vec(rng.symmetric_vec(mb.nv(), 5.0));
             let m = mb.mass_matrix(&pos).unwrap();
             let bias = mb.bias_forces(&pos, &vel).unwrap();
             let tau = mb
@@ -276,7 +262,7 @@ fn mass_matrix_times_acceleration_plus_bias_is_inverse_dynamics() {
 
 #[test]
 fn kinetic_energy_is_the_quadratic_form_of_the_mass_matrix() {
-    let mut rng = Rng(4);
+    let mut rng = Rng::new(4);
     for (name, mb) in models() {
         for _ in 0..STATES {
             let (pos, vel) = random_state(&mb, &mut rng);
@@ -300,7 +286,7 @@ fn log_so3(r: &UnitQuaternion<f64>) -> Vector3<f64> {
 
 #[test]
 fn jacobians_match_the_kinematics_and_finite_differences() {
-    let mut rng = Rng(5);
+    let mut rng = Rng::new(5);
     for (name, mb) in models() {
         for _ in 0..STATES / 4 {
             let (pos, vel) = random_state(&mb, &mut rng);
@@ -309,7 +295,7 @@ fn jacobians_match_the_kinematics_and_finite_differences() {
             let plus = mb.integrate(&pos, &vel, H).unwrap();
             let minus = mb.integrate(&pos, &vel, -H).unwrap();
             for i in 0..mb.body_count() {
-                let p = Point3::new(0.03 * rng.next(), 0.03 * rng.next(), -0.05);
+                let p = Point3::new(0.03 * rng.symmetric(), 0.03 * rng.symmetric(), -0.05);
                 let jb = mb
                     .jacobian(&pos, i, &Point3::origin(), Expressed::Body)
                     .unwrap();
@@ -361,7 +347,7 @@ fn jacobians_match_the_kinematics_and_finite_differences() {
 
 #[test]
 fn gravity_forces_are_the_gradient_of_the_potential() {
-    let mut rng = Rng(6);
+    let mut rng = Rng::new(6);
     for (name, mb) in models() {
         for _ in 0..STATES / 4 {
             let (pos, _) = random_state(&mb, &mut rng);
@@ -375,7 +361,7 @@ fn gravity_forces_are_the_gradient_of_the_potential() {
                     mb.energy(&p, &zero).unwrap().gravitational
                 };
                 let fd = (pot(H) - pot(-H)) / (2.0 * H);
-                let scale = mb.total_mass() * 9.81;
+                let scale = mb.total_mass() * hexapod_cpg::STANDARD_GRAVITY;
                 assert!(
                     (fd - g[j]).abs() < FD_TOL * scale,
                     "{name}, {j}: {fd} vs {}",
@@ -390,11 +376,11 @@ fn gravity_forces_are_the_gradient_of_the_potential() {
 fn power_balance_of_the_free_system() {
     // d(E_kin + E_grav)/dt = vᵀ τ for any applied generalised force τ (no other forces):
     // central difference along the motion (pos ⊕ (t v + ½ t² v̇), v + t v̇), second order
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     for (name, mb) in models() {
         for _ in 0..STATES / 4 {
             let (pos, vel) = random_state(&mb, &mut rng);
-            let tau = rng.vec(mb.nv(), 1.0);
+            let tau = rng.symmetric_vec(mb.nv(), 1.0);
             let acc = mb.accelerations(&pos, &vel, &tau, &[]).unwrap();
             let energy = |t: f64| {
                 let step: Vec<f64> = vel
@@ -425,7 +411,7 @@ fn power_balance_of_the_free_system() {
 
 #[test]
 fn integrate_is_the_exponential_of_the_velocity() {
-    let mut rng = Rng(8);
+    let mut rng = Rng::new(8);
     for (name, mb) in models() {
         let (pos, vel) = random_state(&mb, &mut rng);
         // forward then backward at the negated velocity: back to the start
@@ -666,7 +652,7 @@ fn joint_roles_and_servo_torques_round_trip_through_json() {
 fn non_finite_states_propagate_without_panicking() {
     // the joint-space methods check sizes, not values: NaN and ∞ give non-finite results
     let mb = oblique_tree(true);
-    let mut rng = Rng(9);
+    let mut rng = Rng::new(9);
     let (mut pos, mut vel) = random_state(&mb, &mut rng);
     pos[8] = f64::NAN; // joint 2 (M does not depend on the base pose)
     vel[7] = f64::INFINITY;

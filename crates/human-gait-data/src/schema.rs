@@ -26,7 +26,10 @@ use crate::error::{Error, Result};
 use crate::plausible::{self, Plausible};
 use crate::record::{CycleRecord, GaitEvents, GaitRecord, JointSeries};
 
-/// Standard gravity (m/s²), to convert body weights to N/kg.
+/// Standard gravity g₀ = 9.806 65 m/s² (exact by definition: 3rd CGPM, 1901), to convert body
+/// weights to N/kg. The workspace has one value of g, `phs_core`'s `STANDARD_GRAVITY`; this
+/// crate depends on no workspace crate, so it defines the constant itself, and a workspace test
+/// checks that both are the same `f64`.
 pub const STANDARD_GRAVITY: f64 = 9.806_65;
 
 /// Metadata of a gait CSV file; `None` = not given.

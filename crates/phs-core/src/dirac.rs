@@ -225,27 +225,6 @@ fn null_space(m: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     Ok(out)
 }
 
-/// SplitMix64: a tiny deterministic generator for the sampling checks
-/// (no dependency, same stream on every platform).
-pub(crate) struct SplitMix64(u64);
-
-impl SplitMix64 {
-    pub(crate) fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-    pub(crate) fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [−1, 1).
-    pub(crate) fn symmetric(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-}
-
 impl DiracStructure {
     /// Build from a kernel representation `F f + E e = 0`.
     ///
@@ -450,7 +429,8 @@ impl DiracStructure {
         null_space(&fe).expect("SVD of a matrix with orthonormal rows converges")
     }
 
-    /// Sample `samples` random elements (seeded, deterministic) and return the
+    /// Sample `samples` random elements (coefficients uniform in `[−1, 1)` on the basis, drawn
+    /// by [`crate::rng::SeededRng`] from `seed`: deterministic) and return the
     /// largest normalised power residual `|⟨e|f⟩| / ‖(f, e)‖²`. For a Dirac
     /// structure this is round-off (~1e-16). (Normalising by `‖f‖ ‖e‖` instead
     /// would blow up round-off for elements whose flow is zero, such as pure
@@ -458,7 +438,7 @@ impl DiracStructure {
     pub fn max_power_residual(&self, samples: usize, seed: u64) -> f64 {
         let n = self.dim();
         let basis = self.basis();
-        let mut rng = SplitMix64::new(seed);
+        let mut rng = crate::rng::SeededRng::new(seed);
         let mut worst = 0.0_f64;
         for _ in 0..samples {
             let c = DVector::from_fn(basis.ncols(), |_, _| rng.symmetric());

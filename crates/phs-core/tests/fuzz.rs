@@ -26,48 +26,17 @@ use proptest::prelude::*;
 /// a case that would take forever (huge stiffness, a tiny step) ends in `TooManySteps` fast.
 const MAX_STEPS: usize = 2_000;
 
+// The shared strategies of `phs_core::testing` (its source, so that the tests need no feature).
+#[allow(dead_code)] // the strategies this test does not use
+#[path = "../src/testing.rs"]
+mod testing;
+use testing::{all_finite as finite, wild_f64 as wild, wild_matrix, wild_square};
+
+/// Deterministic: fixed seed, no persistence files.
 fn config(cases: u32) -> ProptestConfig {
-    ProptestConfig {
-        cases,
-        // deterministic: fixed seed, no persistence files
-        failure_persistence: None,
-        rng_algorithm: prop::test_runner::RngAlgorithm::ChaCha,
-        rng_seed: prop::test_runner::RngSeed::Fixed(0xf022_c0de),
-        ..ProptestConfig::default()
-    }
+    testing::deterministic(cases, 0xf022_c0de)
 }
 
-/// Any f64, with the troublesome classes over-represented.
-fn wild() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        3 => -10.0..10.0f64,
-        1 => Just(0.0),
-        1 => Just(-0.0),
-        1 => Just(1.0),
-        1 => prop_oneof![Just(f64::MAX), Just(f64::MIN), Just(1e308), Just(-1e300), Just(1e154)],
-        1 => prop_oneof![Just(f64::MIN_POSITIVE), Just(5e-324), Just(1e-310), Just(-1e-200)],
-        1 => prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)],
-        1 => any::<f64>(),
-    ]
-}
-
-/// A matrix of `rows × cols` wild entries (sizes 0..=3 give empty and rectangular shapes).
-fn wild_matrix(max: usize) -> impl Strategy<Value = DMatrix<f64>> {
-    (0..=max, 0..=max).prop_flat_map(|(r, c)| {
-        prop::collection::vec(wild(), r * c).prop_map(move |v| DMatrix::from_vec(r, c, v))
-    })
-}
-
-/// A square matrix of wild entries.
-fn wild_square(max: usize) -> impl Strategy<Value = DMatrix<f64>> {
-    (0..=max).prop_flat_map(|n| {
-        prop::collection::vec(wild(), n * n).prop_map(move |v| DMatrix::from_vec(n, n, v))
-    })
-}
-
-fn finite(v: &[f64]) -> bool {
-    v.iter().all(|x| x.is_finite())
-}
 fn finite_m(m: &DMatrix<f64>) -> bool {
     finite(m.as_slice())
 }

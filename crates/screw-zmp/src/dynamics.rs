@@ -21,7 +21,10 @@ use crate::error::{Error, Result, check_f64, check_overflow_vec, check_vec};
 use crate::spatial::Wrench;
 use crate::zmp::{GroundPlane, Zmp, ZmpOptions, zmp_on_plane};
 
-/// Standard gravity g₀ = 9.80665 m/s² (CGPM 1901).
+/// Standard gravity g₀ = 9.806 65 m/s² (exact by definition: 3rd CGPM, 1901), the default of
+/// [`CentroidalMotion::gravity_down_z`]. The workspace has one value of g, `phs_core`'s
+/// `STANDARD_GRAVITY`; this crate depends on no workspace crate, so it defines the constant
+/// itself, and a workspace test checks that both are the same `f64`.
 pub const STANDARD_GRAVITY: f64 = 9.806_65;
 
 /// The centroidal motion of a robot at one instant (all in frame A): what the group-1 ZMP

@@ -7,7 +7,13 @@ mod dynamics;
 mod error;
 mod screw;
 mod spatial;
+#[cfg(feature = "proptest")]
+pub mod testing;
 mod zmp;
+
+// `testing` names the crate `screw_zmp`, as the integration tests that include its source do.
+#[cfg(feature = "proptest")]
+extern crate self as screw_zmp;
 
 pub use contacts::{PointContact, PolygonLocation, SupportPolygon, center_of_pressure, net_wrench};
 pub use decompose::{
@@ -24,3 +30,7 @@ pub use zmp::{
     DEFAULT_MIN_NORMAL_FORCE, GroundPlane, Zmp, ZmpConstruction, ZmpOptions, zmp_ground_frame,
     zmp_on_plane,
 };
+
+/// The nalgebra this crate's API uses (its matrices and vectors), so that a dependent crate
+/// needs no version-matched nalgebra of its own: `use screw_zmp::nalgebra::Vector3;`.
+pub use nalgebra;

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::config;
+use common::{config, wild_f64 as wild, wild_vec3 as v3};
 use nalgebra::{Isometry3, Point3, Vector3, Vector6};
 use proptest::prelude::*;
 use screw_zmp::{
@@ -16,28 +16,6 @@ use screw_zmp::{
     dec3_force_into_force_and_moment, decompose_onto, net_wrench, theorem1_force_plus_moment,
     theorem2_same_pitch, theorem3_translated_force_plus_moment, zmp_ground_frame, zmp_on_plane,
 };
-
-/// Any f64, with the troublesome classes over-represented.
-fn wild() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        3 => -10.0..10.0f64,
-        1 => Just(0.0),
-        1 => Just(-0.0),
-        1 => Just(1.0),
-        1 => prop_oneof![Just(f64::MAX), Just(f64::MIN), Just(1e308), Just(-1e300), Just(1e154)],
-        1 => prop_oneof![Just(f64::MIN_POSITIVE), Just(5e-324), Just(1e-310), Just(-1e-200)],
-        1 => prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)],
-        1 => any::<f64>(),
-    ]
-}
-
-fn v3() -> impl Strategy<Value = Vector3<f64>> {
-    prop_oneof![
-        4 => (wild(), wild(), wild()).prop_map(|(x, y, z)| Vector3::new(x, y, z)),
-        1 => Just(Vector3::z()),
-        1 => Just(Vector3::zeros()),
-    ]
-}
 
 fn fin3(v: &Vector3<f64>) -> bool {
     v.iter().all(|x| x.is_finite())

@@ -29,3 +29,7 @@ pub use tuning::{
     StiffnessMechanism, StiffnessSchedule, TRACK_MAX_NEWTON, TRACK_RTOL, TRAJECTORY_MAX_POINTS,
     TrackPoint, TwoMassJoint, TwoMassParams, actuator_abs_work, motion_energy, track_link,
 };
+
+/// The nalgebra this crate's API uses (its matrices and vectors), so that a dependent crate
+/// needs no version-matched nalgebra of its own: `use vsa_control::nalgebra::Vector3;`.
+pub use nalgebra;

@@ -11,6 +11,7 @@
 #![allow(clippy::collapsible_if)] // nested `if let` mirror the order in which values become valid
 
 use nalgebra::{DMatrix, DVector};
+use phs_core::testing::{all_finite as finite, deterministic, wild_magnitude as wild};
 use proptest::prelude::*;
 use vsa_control::{
     ClosedLoop, ControlPoint, Controller, ControllerKind, DcMotor, Demand, Disturbance,
@@ -23,33 +24,9 @@ use vsa_designs::{
     Antagonistic, Awas, AwasParams, Configuration, QuadraticSpringParams, VsaUt, VsaUtParams, Vsj,
 };
 
+/// Deterministic: fixed seed, no persistence files.
 fn config(cases: u32) -> ProptestConfig {
-    ProptestConfig {
-        cases,
-        // deterministic: fixed seed, no persistence files
-        failure_persistence: None,
-        rng_algorithm: prop::test_runner::RngAlgorithm::ChaCha,
-        rng_seed: prop::test_runner::RngSeed::Fixed(0xc0_47_01),
-        ..ProptestConfig::default()
-    }
-}
-
-/// Any f64, the troublesome classes over-represented (the same classes as phs-core's fuzz
-/// suite), plus magnitudes anywhere in `±10^[−300, 300]`.
-fn wild() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        3 => -10.0..10.0f64,
-        1 => prop_oneof![Just(0.0), Just(-0.0), Just(1.0)],
-        1 => prop_oneof![Just(f64::MAX), Just(f64::MIN), Just(1e308), Just(-1e300), Just(1e154)],
-        1 => prop_oneof![Just(f64::MIN_POSITIVE), Just(5e-324), Just(1e-310), Just(-1e-200)],
-        1 => prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)],
-        1 => (-300.0..300.0f64).prop_map(|e| 10f64.powf(e)),
-        1 => any::<f64>(),
-    ]
-}
-
-fn finite(v: &[f64]) -> bool {
-    v.iter().all(|x| x.is_finite())
+    deterministic(cases, 0xc0_47_01)
 }
 
 fn vsaut(k: f64, l: f64) -> Option<VsaUt> {

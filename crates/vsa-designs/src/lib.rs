@@ -29,3 +29,7 @@ pub use flows::{
 };
 pub use load::{LoadParams, VsaWithLoad};
 pub use stiffness_port::{StiffnessPort, StiffnessPortParams};
+
+/// The nalgebra this crate's API uses (its matrices and vectors), so that a dependent crate
+/// needs no version-matched nalgebra of its own: `use vsa_designs::nalgebra::Vector3;`.
+pub use nalgebra;

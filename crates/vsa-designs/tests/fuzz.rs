@@ -11,6 +11,9 @@
 
 use nalgebra::{DMatrix, DVector};
 use phs_core::PortHamiltonian;
+use phs_core::testing::{
+    all_finite as finite, deterministic, wild_f64 as wild, wild_magnitude as magnitude, wild_square,
+};
 use proptest::prelude::*;
 use vsa_designs::{
     Antagonistic, Awas, AwasParams, BuiltinDesign, Configuration, DatasheetSpec, Dims, DualScalar,
@@ -19,49 +22,9 @@ use vsa_designs::{
     low_discrepancy, m_frame, power_flows, printed, rate_jacobian, velocity_for,
 };
 
+/// Deterministic: fixed seed, no persistence files.
 fn config(cases: u32) -> ProptestConfig {
-    ProptestConfig {
-        cases,
-        // deterministic: fixed seed, no persistence files
-        failure_persistence: None,
-        rng_algorithm: prop::test_runner::RngAlgorithm::ChaCha,
-        rng_seed: prop::test_runner::RngSeed::Fixed(0x05a_de51),
-        ..ProptestConfig::default()
-    }
-}
-
-/// Any f64, with the troublesome classes over-represented.
-fn wild() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        3 => -10.0..10.0f64,
-        1 => Just(0.0),
-        1 => Just(-0.0),
-        1 => Just(1.0),
-        1 => prop_oneof![Just(f64::MAX), Just(f64::MIN), Just(1e308), Just(-1e300), Just(1e154)],
-        1 => prop_oneof![Just(f64::MIN_POSITIVE), Just(5e-324), Just(1e-310), Just(-1e-200)],
-        1 => prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)],
-        1 => any::<f64>(),
-    ]
-}
-
-/// A wild value or a finite magnitude anywhere in `±10^[−300, 300]` (overflow inside derived
-/// quantities of otherwise valid designs).
-fn magnitude() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        2 => wild(),
-        1 => (-300.0..300.0f64, any::<bool>()).prop_map(|(e, neg)| if neg { -(10f64.powf(e)) } else { 10f64.powf(e) }),
-    ]
-}
-
-/// A square matrix of wild entries (0×0 to 3×3).
-fn wild_square(max: usize) -> impl Strategy<Value = DMatrix<f64>> {
-    (0..=max).prop_flat_map(|n| {
-        prop::collection::vec(wild(), n * n).prop_map(move |v| DMatrix::from_vec(n, n, v))
-    })
-}
-
-fn finite(v: &[f64]) -> bool {
-    v.iter().all(|x| x.is_finite())
+    deterministic(cases, 0x05a_de51)
 }
 
 /// A user design with `dof` internal degrees of freedom and `springs` springs, a wild spring

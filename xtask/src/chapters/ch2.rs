@@ -2810,15 +2810,15 @@ fn model_choices(_ctx: &Ctx) -> Result<ChapterPart> {
         ),
         (
             "point feet: r = 0",
-            CompassParams::new(3.0, 0.1, 0.7, 0.0, 9.81, g).map_err(&er)?,
+            CompassParams::new(3.0, 0.1, 0.7, 0.0, phs_core::STANDARD_GRAVITY, g).map_err(&er)?,
         ),
         (
             "light feet: m = 1e-4 kg",
-            CompassParams::new(3.0, 1e-4, 0.7, 0.05, 9.81, g).map_err(&er)?,
+            CompassParams::new(3.0, 1e-4, 0.7, 0.05, phs_core::STANDARD_GRAVITY, g).map_err(&er)?,
         ),
         (
             "L = 0.7 m measured to the foot bottom (arc centre at 0.65 m)",
-            CompassParams::new(3.0, 0.1, 0.65, 0.05, 9.81, g).map_err(&er)?,
+            CompassParams::new(3.0, 0.1, 0.65, 0.05, phs_core::STANDARD_GRAVITY, g).map_err(&er)?,
         ),
     ];
     let mut rows = Vec::new();

@@ -239,8 +239,9 @@ impl CompliantParams {
     }
 
     /// The report's walker (§2.2.1): M = 3 kg, m = 0.1 kg, L = 0.7 m, r = 0.05 m,
-    /// g = 9.81 m/s², Hunt–Crossley ground [`HuntCrossley::report_d5_1`], rigid legs, the
-    /// anchored-spring tangential law, on slope `slope_rad`.
+    /// g = [`phs_core::STANDARD_GRAVITY`] = 9.806 65 m/s² (the report prints no value of g),
+    /// Hunt–Crossley ground [`HuntCrossley::report_d5_1`], rigid legs, the anchored-spring
+    /// tangential law, on slope `slope_rad`.
     ///
     /// # Errors
     /// As [`Self::new`] (for the slope).
@@ -250,7 +251,7 @@ impl CompliantParams {
             0.1,
             0.7,
             0.05,
-            9.81,
+            phs_core::STANDARD_GRAVITY,
             slope_rad,
             HuntCrossley::report_d5_1(),
             TangentialLaw::AnchoredSpring,
