@@ -14,8 +14,9 @@ use crate::{Error, Result};
 mod algorithms;
 pub use algorithms::{DynamicsWorkspace, Energy, Expressed};
 
-/// Standard gravity (m/s²).
-pub const STANDARD_GRAVITY: f64 = 9.81;
+/// Standard gravity g₀ = 9.806 65 m/s², the default gravity of [`crate::HexapodParams`] (the one
+/// value of the workspace, [`phs_core::STANDARD_GRAVITY`]).
+pub use phs_core::STANDARD_GRAVITY;
 
 /// Iteration bound of the eigenvalue problem that checks a rotational inertia (3×3: a few
 /// sweeps converge; the bound only stops a pathological input).
@@ -478,7 +479,8 @@ impl Multibody {
     /// Poses and twists of all bodies.
     ///
     /// # Panics
-    /// If `pos`/`vel` have the wrong lengths.
+    /// If `pos`/`vel` have the wrong lengths ([`Multibody::try_kinematics`] returns a typed
+    /// error instead).
     #[track_caller]
     pub fn kinematics(&self, pos: &[f64], vel: &[f64]) -> Kinematics {
         let n = self.joint_count();
@@ -522,6 +524,10 @@ impl Multibody {
     }
 
     /// Passive joint torques/forces `τ_i = −k (q − q_rest) − c q̇` into `tau` (length n).
+    ///
+    /// # Panics
+    /// If `pos`, `vel` or `tau` are shorter than the model needs
+    /// ([`Multibody::try_passive_torques`] returns a typed error instead).
     pub fn passive_torques(&self, pos: &[f64], vel: &[f64], tau: &mut [f64]) {
         let (jo, jv) = (self.joint_offset(), self.joint_velocity_offset());
         for (k, b) in self.bodies.iter().enumerate() {
@@ -630,7 +636,8 @@ impl Multibody {
     /// `f_ext` (body coordinates about the body origin, length n + 1; gravity is added here).
     ///
     /// # Panics
-    /// On wrong slice lengths.
+    /// On wrong slice lengths ([`Multibody::try_forward_dynamics`] returns a typed error
+    /// instead).
     #[track_caller]
     pub fn forward_dynamics(
         &self,
