@@ -32,6 +32,9 @@ pub use lienard_check::{
 pub use limit_cycle::{
     CycleOptions, LimitCycle, MAX_CYCLE_SAMPLES, Section, cycle_extremes, find_limit_cycle,
 };
+/// The nalgebra this crate's API uses (its matrices and vectors), so that a dependent crate
+/// needs no version-matched nalgebra of its own: `use gait_limit_cycle::nalgebra::DVector;`.
+pub use nalgebra;
 pub use oscillators::{
     DualFn, Lienard, OscillatorParams, Rayleigh, VanDerPol, rayleigh_to_van_der_pol_residual,
 };
@@ -39,9 +42,6 @@ pub use passivity::{
     Adaptation, CriticalGain, CrossingKind, KYP_TOL, LurieOscillator, MAX_LTI_ENTRY, PassiveLti,
 };
 pub use phs_core::ode::Direction;
-/// The nalgebra this crate's API uses (its matrices and vectors), so that a dependent crate
-/// needs no version-matched nalgebra of its own: `use gait_limit_cycle::nalgebra::DVector;`.
-pub use nalgebra;
 pub use poincare::{
     FD_STEP, FixedPoint, FixedPointOptions, Iterated, JacobianMethod, MapOutcome, Periodicity,
     PoincareMap, SectionChart, StrideMap, detect_period, find_fixed_point, sorted_eigenvalues,
