@@ -6,6 +6,11 @@
 //! [`Error::UnsupportedUnit`](crate::Error::UnsupportedUnit), a value outside its range an
 //! [`Error::Implausible`](crate::Error::Implausible), both naming table, row and column.
 //!
+//! The readers of the crate's own CSV schema ([`read_cycle_csv`](crate::read_cycle_csv),
+//! [`read_time_csv`](crate::read_time_csv)), whose units are part of the column names, check
+//! the same ranges and spans after conversion, and the `time_s` steps against the frame
+//! spacings below.
+//!
 //! The ranges bound *walking* by an adult (Winter 2009; Perry & Burnfield 2010) with a wide
 //! margin: they reject values in the wrong unit (degrees read as radians, millimetres as
 //! centimetres, N·m as N·m/kg) and corrupted cells, not unusual gait. `min_span` (the smallest
