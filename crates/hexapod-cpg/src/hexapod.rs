@@ -1126,10 +1126,11 @@ pub struct RunOptions {
     /// `duration`; when it is exhausted the run fails with
     /// `Error::Integrator(TooManySteps)`.
     pub max_steps: usize,
-    /// Step budget per simulated second, default 25 000: the gaits of the report's studies
-    /// need at most about 10 500 steps per simulated second (concept 3, k_leg = 10⁵ N/m), so a
-    /// run that needs more than 2.4 times that (a leg stiffness of 10¹² N/m needs millions
-    /// per second) stops within seconds instead of running for minutes. Options serialised
+    /// Step budget per simulated second, default 100 000: the gaits of the report's studies
+    /// need at most about 10 500 steps per simulated second at the default tolerances
+    /// (concept 3, k_leg = 10⁵ N/m) and about four times that at rtol 1e-8 (DOPRI5's steps
+    /// grow as rtol^(−1/5)), so a run that needs more (a leg stiffness of 10¹² N/m needs
+    /// millions per second) stops within seconds instead of running for minutes. Options serialised
     /// without this field read back with the default.
     #[cfg_attr(feature = "serde", serde(default = "default_max_steps_per_second"))]
     pub max_steps_per_second: f64,
@@ -1157,7 +1158,7 @@ impl Default for RunOptions {
             rtol: 1e-5,
             atol: 1e-7,
             max_steps: 200_000,
-            max_steps_per_second: 25_000.0,
+            max_steps_per_second: 100_000.0,
             fall_height: 0.04,
             max_tilt: 1.0,
             smooth_height_rms: 0.004,
@@ -1177,9 +1178,9 @@ impl RunOptions {
     /// # Examples
     /// ```
     /// use hexapod_cpg::RunOptions;
-    /// assert_eq!(RunOptions::default().step_budget(), 100_000); // 4 s at 25 000 steps/s
+    /// assert_eq!(RunOptions::default().step_budget(), 200_000); // 4 s, capped by max_steps
     /// let short = RunOptions { duration: 0.2, settle: 0.1, ..RunOptions::default() };
-    /// assert_eq!(short.step_budget(), 5_000);
+    /// assert_eq!(short.step_budget(), 20_000);
     /// ```
     pub fn step_budget(&self) -> usize {
         let per_duration = (self.max_steps_per_second * self.duration).ceil();

@@ -1,9 +1,9 @@
 //! The default work budget of a hexapod run, and the checked entry points of the hot paths.
 //!
-//! * `Hexapod::run` with the *default* `RunOptions` budget (25 000 steps per simulated
+//! * `Hexapod::run` with the *default* `RunOptions` budget (100 000 steps per simulated
 //!   second, at most 200 000): a leg stiffness of 10¹² N/m (which needs millions of steps per
 //!   simulated second) ends in a typed `TooManySteps` after `RunOptions::step_budget` steps;
-//!   the property cases (leg stiffness 10²…10¹², 0.05 s) are each bounded by 1250 steps.
+//!   the property cases (leg stiffness 10²…10¹², 0.02 s) are each bounded by 2000 steps.
 //! * `try_kinematics`, `try_passive_torques`, `try_forward_dynamics`, `Hexapod::try_feet`,
 //!   `try_hip_targets`, `try_ledger`: a state of the wrong length is an `Error::Dimension`.
 
@@ -42,7 +42,13 @@ fn hexapod(concept: LegConcept, leg_stiffness: f64) -> Hexapod {
 #[test]
 fn default_budget_scales_with_the_duration_and_is_capped() {
     let d = RunOptions::default();
-    assert_eq!(d.step_budget(), 100_000);
+    assert_eq!(d.step_budget(), d.max_steps);
+    let short = RunOptions {
+        duration: 0.5,
+        settle: 0.1,
+        ..RunOptions::default()
+    };
+    assert_eq!(short.step_budget(), 50_000);
     let long = RunOptions {
         duration: 1000.0,
         ..RunOptions::default()
@@ -62,19 +68,20 @@ fn default_budget_scales_with_the_duration_and_is_capped() {
 }
 
 /// 0.2 s of a hexapod whose legs have a stiffness of 10¹² N/m ran for 204 s within the
-/// former budget of 2·10⁶ steps; with the default budget it stops after 5000 steps.
+/// former budget of 2·10⁶ steps; with the default budget it stops after 20 000 steps (about
+/// 5 s); 0.05 s here, 5000 steps.
 #[test]
 fn a_stiff_leg_exhausts_the_default_budget() {
     let hex = hexapod(LegConcept::Knee, 1e12);
     let opts = RunOptions {
-        duration: 0.2,
-        settle: 0.1,
+        duration: 0.05,
+        settle: 0.02,
         ..RunOptions::default()
     };
     match hex.run(&opts) {
         Err(Error::Integrator(phs_core::Error::TooManySteps { max_steps, t })) => {
             assert_eq!(max_steps, 5_000);
-            assert!(t < 0.2);
+            assert!(t < 0.05);
         }
         other => panic!("expected the step budget error, got {other:?}"),
     }
@@ -138,20 +145,20 @@ fn checked_entry_points_reject_wrong_lengths() {
 proptest! {
     #![proptest_config(config(4))]
 
-    /// Default budget (1250 steps for 0.05 s): every leg stiffness from soft to absurdly
+    /// Default budget (2000 steps for 0.02 s): every leg stiffness from soft to absurdly
     /// stiff gives a completed run, a fall, or a typed integrator error.
     #[test]
     fn runs_with_the_default_budget_return(exponent in 2.0..12.0f64, concept in 0usize..3) {
         let hex = hexapod(LegConcept::ALL[concept], 10f64.powf(exponent));
-        let opts = RunOptions { duration: 0.05, settle: 0.02, ..RunOptions::default() };
-        prop_assert_eq!(opts.step_budget(), 1250);
+        let opts = RunOptions { duration: 0.02, settle: 0.01, ..RunOptions::default() };
+        prop_assert_eq!(opts.step_budget(), 2000);
         match hex.run(&opts) {
             Ok(r) => {
-                prop_assert!(r.steps <= 1250);
+                prop_assert!(r.steps <= 2000);
                 prop_assert!(r.samples.iter().all(|s| s.position.iter().all(|v| v.is_finite())));
             }
             Err(Error::Integrator(e)) => prop_assert!(
-                matches!(e, phs_core::Error::TooManySteps { max_steps: 1250, .. }
+                matches!(e, phs_core::Error::TooManySteps { max_steps: 2000, .. }
                     | phs_core::Error::StepSizeUnderflow { .. }
                     | phs_core::Error::NonFiniteState { .. }),
                 "{e:?}"
