@@ -5,10 +5,13 @@
 //!   more than `LEDGER_MAX_ROWS` rows after the initial one. The property cases use spans of at
 //!   most 3000 steps or far beyond the budget, so that every case is bounded by 3000 Newton
 //!   solves of a 2-state system (milliseconds).
+//! * `solve` (DOPRI5 and Radau5) with the default `SolverOptions` step budget (10⁵ attempted
+//!   steps) on `ẋ = λx + sin t` from mildly to very stiff λ: each case is bounded by that budget.
 //! * [`LinearPhs::new`] checks `J` and `R` again, so that matrices wrapped by `new_unchecked`
 //!   cannot carry a NaN or a structural defect into an `Ok` system.
 
 use nalgebra::{DMatrix, DVector};
+use phs_core::ode::{FnSystem, Method, NoEvents, SolverOptions, solve};
 use phs_core::{
     Dissipation, Error, LEDGER_MAX_ROWS, LEDGER_MAX_STEPS, LedgerBudget, LedgerMethod, LinearPhs,
     SkewSymmetric, simulate_ledger, simulate_ledger_with_budget,
@@ -178,6 +181,39 @@ proptest! {
                 matches!(e, Error::NoConvergence { .. } | Error::NonFiniteState { .. }
                     | Error::SingularMatrix { .. } | Error::NonPositive { .. }),
                 "unexpected error {e:?}"
+            ),
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(config(16))]
+
+    /// Default step budget: every case returns a finite solution or a typed error
+    /// (`TooManySteps` after 10⁵ attempted steps for DOPRI5 on a stiff λ).
+    #[test]
+    fn solve_is_bounded_by_its_default_step_budget(
+        exponent in -2.0..9.0f64,
+        sign in prop_oneof![3 => Just(-1.0), 1 => Just(1.0)],
+        span in 0.1..10.0f64,
+        radau in any::<bool>(),
+    ) {
+        // stable (stiff up to 1e9) or explosive (overflowing: a typed error)
+        let lambda = sign * 10f64.powf(exponent);
+        let sys = FnSystem::new(1, move |t: f64, x: &[f64], dx: &mut [f64]| {
+            dx[0] = lambda * x[0] + t.sin();
+        });
+        let opts = SolverOptions::new(1e-6, 1e-9).unwrap();
+        let method = if radau { Method::Radau5 } else { Method::Dopri5 };
+        match solve(method, &sys, 0.0, &[1.0], span, &NoEvents, &opts) {
+            Ok(sol) => {
+                prop_assert!(sol.stats.steps <= opts.max_steps);
+                prop_assert!(sol.last_state().iter().all(|v| v.is_finite()));
+            }
+            Err(e) => prop_assert!(
+                matches!(e, Error::TooManySteps { max_steps: 100_000, .. }
+                    | Error::StepSizeUnderflow { .. } | Error::NonFiniteState { .. }),
+                "{e:?}"
             ),
         }
     }
