@@ -1,6 +1,6 @@
 //! Gait analysis on stride maps: continuation in a parameter with period-doubling and fold
-//! detection, brute-force bifurcation diagrams, basins of attraction, directional robustness
-//! and step-down robustness.
+//! detection, brute-force bifurcation diagrams, basins of attraction (on a grid and along rays),
+//! directional robustness and step-down robustness.
 
 use nalgebra::Complex;
 use rayon::prelude::*;
@@ -572,6 +572,187 @@ pub fn largest_disturbance<M: PoincareMap + ?Sized>(
         }
     }
     Ok((lo, mode))
+}
+
+/// Options of [`radial_basin`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct RadialBasinOptions {
+    /// Number of equally spaced directions (≥ 3), default 16 (every 22.5°).
+    pub directions: usize,
+    /// Largest disturbance tried along a direction, in scaled units, default 1.
+    pub s_max: f64,
+    /// Scan points of [`largest_disturbance`] before the bisection, default 20.
+    pub scan: usize,
+    /// Bisection tolerance of the boundary, in scaled units, default 1e-4.
+    pub tol: f64,
+}
+
+impl Default for RadialBasinOptions {
+    fn default() -> Self {
+        Self {
+            directions: 16,
+            s_max: 1.0,
+            scan: 20,
+            tol: 1e-4,
+        }
+    }
+}
+
+/// A basin of attraction measured along rays from the fixed point in a plane of the section
+/// ([`radial_basin`]): the boundary radius along each direction, in units of `scales`.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct RadialBasin {
+    /// The two section coordinates spanning the plane.
+    pub axes: [usize; 2],
+    /// Scales of the two coordinates: the ray at angle `a` is `scales ⊙ (cos a, sin a)`.
+    pub scales: [f64; 2],
+    /// Angles `a_k = 2πk/n` of the rays (rad, in the scaled plane).
+    pub angles: Vec<f64>,
+    /// Largest disturbance along each ray still meeting the criterion (scaled units).
+    pub radii: Vec<f64>,
+    /// Failure just beyond each radius (`None` if the ray reached `s_max`).
+    pub failures: Vec<Option<FailureMode>>,
+}
+
+impl RadialBasin {
+    /// The boundary points `r_k (cos a_k, sin a_k)` in the scaled plane, counter-clockwise.
+    pub fn boundary(&self) -> Vec<[f64; 2]> {
+        self.angles
+            .iter()
+            .zip(&self.radii)
+            .map(|(a, r)| [r * a.cos(), r * a.sin()])
+            .collect()
+    }
+
+    /// Area, centroid and central second moments `(A, [cx, cy], [Sxx, Syy, Sxy])` of the
+    /// star-shaped polygon through the boundary points (Green's theorem; moments per unit
+    /// area, so they compare with a point set's covariance).
+    fn polygon_moments(&self) -> (f64, [f64; 2], [f64; 3]) {
+        let p = self.boundary();
+        let n = p.len();
+        let (mut a, mut cx, mut cy, mut ixx, mut iyy, mut ixy) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for k in 0..n {
+            let [x0, y0] = p[k];
+            let [x1, y1] = p[(k + 1) % n];
+            let c = x0 * y1 - x1 * y0;
+            a += c / 2.0;
+            cx += (x0 + x1) * c / 6.0;
+            cy += (y0 + y1) * c / 6.0;
+            ixx += (x0 * x0 + x0 * x1 + x1 * x1) * c / 12.0;
+            iyy += (y0 * y0 + y0 * y1 + y1 * y1) * c / 12.0;
+            ixy += (x0 * y1 + 2.0 * x0 * y0 + 2.0 * x1 * y1 + x1 * y0) * c / 24.0;
+        }
+        let (mx, my) = (cx / a, cy / a);
+        (
+            a,
+            [mx, my],
+            [ixx / a - mx * mx, iyy / a - my * my, ixy / a - mx * my],
+        )
+    }
+
+    /// Area of the star-shaped polygon through the boundary points (scaled units squared).
+    pub fn area(&self) -> f64 {
+        self.polygon_moments().0
+    }
+
+    /// Principal-axis aspect ratio `√(σ_max/σ_min)` of the polygon's central second moment:
+    /// 1 for a disc, `a/b` for an ellipse or rhombus with semi-axes `a ≥ b`; NaN if the polygon
+    /// has no area (all radii 0).
+    pub fn aspect_ratio(&self) -> f64 {
+        let (a, _, [sxx, syy, sxy]) = self.polygon_moments();
+        if a.is_nan() || a <= 0.0 {
+            return f64::NAN;
+        }
+        let tr = sxx + syy;
+        let det = sxx * syy - sxy * sxy;
+        let disc = (tr * tr / 4.0 - det).max(0.0).sqrt();
+        ((tr / 2.0 + disc) / (tr / 2.0 - disc)).sqrt()
+    }
+}
+
+/// The basin of attraction around `center` measured along rays in the plane of the section
+/// coordinates `axes`: [`largest_disturbance`] along `options.directions` equally spaced
+/// directions `d_k = scales ⊙ (cos a_k, sin a_k)`, `a_k = 2πk/n` (other coordinates at
+/// `center`), in parallel with rayon and collected in ray order (deterministic for any thread
+/// count).
+///
+/// Unlike a grid ([`basin_of_attraction`]) the boundary along each ray is located by bisection,
+/// so the measured shape does not depend on a grid's resolution; the polygon through the
+/// boundary points is the part of the basin visible from the fixed point (the star-shaped
+/// core: islands beyond the first failure along a ray are not seen).
+///
+/// # Errors
+/// [`Error::InvalidCount`] for fewer than 3 directions or an axis outside the section (or
+/// both axes equal); [`Error::NonPositive`] for a scale, `s_max` or `tol` that is not finite
+/// and > 0; [`Error::OutOfRange`] for a bad `convergence_tol`; integrator errors.
+///
+/// # Panics
+/// If `center.len() != map.dim()` (programmer error).
+#[track_caller]
+pub fn radial_basin<M: PoincareMap + ?Sized>(
+    map: &M,
+    center: &[f64],
+    axes: [usize; 2],
+    scales: [f64; 2],
+    options: &RadialBasinOptions,
+    criterion: &BasinCriterion,
+) -> Result<RadialBasin> {
+    let dim = map.dim();
+    assert_eq!(center.len(), dim, "center has wrong dimension");
+    let n = options.directions;
+    if n < 3 {
+        return Err(Error::InvalidCount {
+            name: "radial basin directions",
+            count: n,
+            min: 3,
+            max: usize::MAX,
+        });
+    }
+    for (k, &a) in axes.iter().enumerate() {
+        if a >= dim || (k == 1 && a == axes[0]) {
+            return Err(Error::InvalidCount {
+                name: "radial basin axis (distinct, below the section dimension)",
+                count: a,
+                min: 0,
+                max: dim.saturating_sub(1),
+            });
+        }
+    }
+    ensure_positive("radial basin scale", scales[0])?;
+    ensure_positive("radial basin scale", scales[1])?;
+    ensure_positive("s_max", options.s_max)?;
+    ensure_positive("tol", options.tol)?;
+    check_criterion(criterion)?;
+    let angles: Vec<f64> = (0..n)
+        .map(|k| 2.0 * std::f64::consts::PI * k as f64 / n as f64)
+        .collect();
+    let rays: Vec<(f64, Option<FailureMode>)> = angles
+        .par_iter()
+        .map(|a| {
+            let mut d = vec![0.0; dim];
+            d[axes[0]] = scales[0] * a.cos();
+            d[axes[1]] = scales[1] * a.sin();
+            largest_disturbance(
+                map,
+                center,
+                &d,
+                options.s_max,
+                options.scan,
+                options.tol,
+                criterion,
+            )
+        })
+        .collect::<Result<_>>()?;
+    let (radii, failures) = rays.into_iter().unzip();
+    Ok(RadialBasin {
+        axes,
+        scales,
+        angles,
+        radii,
+        failures,
+    })
 }
 
 /// A walker whose next heel strike can be on lowered ground (step-down experiment).

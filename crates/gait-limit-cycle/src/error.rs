@@ -106,6 +106,17 @@ pub enum Error {
         /// Largest admissible count.
         max: usize,
     },
+    /// A matrix or vector argument has the wrong dimension (a non-square Jacobian, a label or
+    /// scale list of the wrong length).
+    #[error("{what}: expected {expected}, found {found}")]
+    DimensionMismatch {
+        /// What was measured.
+        what: &'static str,
+        /// The dimension required.
+        expected: usize,
+        /// The dimension given.
+        found: usize,
+    },
     /// No imaginary-axis crossing of the linearised loop was found for `0 < k ≤ k_max`.
     #[error("no pole of G_k reaches the imaginary axis for 0 < k <= {k_max}")]
     NoCrossing {

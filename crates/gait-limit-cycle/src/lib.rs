@@ -4,6 +4,7 @@
 mod analysis;
 pub mod compliant;
 mod error;
+mod floquet;
 mod flow;
 mod hybrid;
 mod lienard_check;
@@ -15,11 +16,13 @@ mod walkers;
 
 pub use analysis::{
     BasinCell, BasinCriterion, BasinGrid, Bifurcation, BifurcationKind, Branch, BranchPoint,
-    ContinuationOptions, DiagramColumn, MAX_BASIN_CELLS, MAX_CONTINUATION_POINTS, StepDown,
-    StepDownTrial, basin_cell, basin_of_attraction, bifurcation_diagram, continue_branch,
-    largest_disturbance, step_down_robustness, step_down_trial,
+    ContinuationOptions, DiagramColumn, MAX_BASIN_CELLS, MAX_CONTINUATION_POINTS, RadialBasin,
+    RadialBasinOptions, StepDown, StepDownTrial, basin_cell, basin_of_attraction,
+    bifurcation_diagram, continue_branch, largest_disturbance, radial_basin, step_down_robustness,
+    step_down_trial,
 };
 pub use error::{Error, Result};
+pub use floquet::{FloquetMode, FloquetModes, SectionCoordinate};
 pub use flow::{AsOde, Autonomous, central_difference_jacobian};
 pub use hybrid::{
     FailureMode, GuardAction, HybridSystem, MAX_TRAJECTORY_SAMPLES, Samples, Stride, StrideOptions,

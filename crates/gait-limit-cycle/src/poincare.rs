@@ -22,6 +22,7 @@
 use nalgebra::{Complex, DMatrix, DVector};
 
 use crate::error::{Error, Result, ensure_finite, ensure_positive};
+use crate::floquet::{FloquetModes, SectionCoordinate};
 use crate::flow::central_difference_jacobian;
 use crate::hybrid::{FailureMode, HybridSystem, StrideOptions, StrideOutcome, simulate_stride};
 
@@ -36,6 +37,10 @@ pub trait SectionChart {
     fn lift(&self, z: &[f64], x: &mut [f64]);
     /// Reduced coordinates of a (post-reset) full state `x` into `z`.
     fn project(&self, x: &[f64], z: &mut [f64]);
+    /// Names and units of the reduced coordinates (default: `z0, z1, …` without unit).
+    fn coordinates(&self) -> Vec<SectionCoordinate> {
+        SectionCoordinate::generic(self.reduced_dim())
+    }
     /// Jacobian of [`lift`](Self::lift) (n × r), default central differences.
     fn lift_jacobian(&self, z: &[f64], jac: &mut DMatrix<f64>) {
         central_difference_jacobian(|a, b| self.lift(a, b), z, jac);
@@ -75,6 +80,12 @@ pub trait PoincareMap: Sync {
     /// # Errors
     /// Integrator errors ([`Error::Ode`], [`Error::Grazing`]).
     fn apply(&self, z: &[f64], jacobian: bool) -> Result<MapOutcome>;
+
+    /// Names and units of the map's coordinates, the rows of its Floquet modes
+    /// ([`FixedPoint::modes`]); default `z0, z1, …` without unit.
+    fn coordinates(&self) -> Vec<SectionCoordinate> {
+        SectionCoordinate::generic(self.dim())
+    }
 
     /// Central-difference Jacobian with steps `h_j = rel_step · max(|z_j|, 1)`.
     ///
@@ -138,6 +149,10 @@ impl<W: HybridSystem + SectionChart> PoincareMap for StrideMap<W> {
         self.walker.reduced_dim()
     }
 
+    fn coordinates(&self) -> Vec<SectionCoordinate> {
+        self.walker.coordinates()
+    }
+
     fn apply(&self, z: &[f64], jacobian: bool) -> Result<MapOutcome> {
         let w = &self.walker;
         let n = w.dim();
@@ -187,6 +202,9 @@ impl<T: SectionChart + ?Sized> SectionChart for &T {
     fn project(&self, x: &[f64], z: &mut [f64]) {
         (**self).project(x, z)
     }
+    fn coordinates(&self) -> Vec<SectionCoordinate> {
+        (**self).coordinates()
+    }
     fn lift_jacobian(&self, z: &[f64], jac: &mut DMatrix<f64>) {
         (**self).lift_jacobian(z, jac)
     }
@@ -198,6 +216,9 @@ impl<T: SectionChart + ?Sized> SectionChart for &T {
 impl<M: PoincareMap + ?Sized> PoincareMap for Iterated<'_, M> {
     fn dim(&self) -> usize {
         self.map.dim()
+    }
+    fn coordinates(&self) -> Vec<SectionCoordinate> {
+        self.map.coordinates()
     }
     fn apply(&self, z: &[f64], jacobian: bool) -> Result<MapOutcome> {
         let r = self.map.dim();
@@ -274,7 +295,9 @@ impl Default for FixedPointOptions {
     }
 }
 
-/// A fixed point `z* = S(z*)` with its linearisation.
+/// A fixed point `z* = S(z*)` with its linearisation: the multipliers (eigenvalues of
+/// `DS(z*)`) and the Floquet modes (multipliers with their eigenvectors in the map's labelled
+/// coordinates).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FixedPoint {
@@ -284,8 +307,13 @@ pub struct FixedPoint {
     pub duration: f64,
     /// `DS(z*)`.
     pub jacobian: DMatrix<f64>,
-    /// Eigenvalues of `DS(z*)`, by decreasing modulus.
+    /// Eigenvalues of `DS(z*)` (the multipliers), by decreasing modulus (nalgebra's Schur
+    /// decomposition, [`sorted_eigenvalues`]).
     pub eigenvalues: Vec<Complex<f64>>,
+    /// The Floquet modes of `DS(z*)`: multipliers with unit eigenvectors in the coordinates of
+    /// [`PoincareMap::coordinates`], same order as `eigenvalues` (faer's eigensolver; the two
+    /// sets of multipliers agree to rounding, see [`FloquetModes`]).
+    pub modes: FloquetModes,
     /// `‖S(z*) − z*‖∞`.
     pub residual: f64,
     /// Newton iterations used.
@@ -376,8 +404,9 @@ pub(crate) fn inf_norm_diff(a: &[f64], b: &[f64]) -> f64 {
 /// [`Error::NonPositive`] for a `tol` that is not finite and > 0; [`Error::TrajectoryFailed`]
 /// if the stride from the seed fails; [`Error::NoConvergence`] (also for a residual that is
 /// NaN); [`Error::Singular`] if `DS − I` is singular (a fold); [`Error::NonFinite`] for a
-/// non-finite Jacobian at the converged point; integrator errors (a non-finite seed is
-/// [`Error::Ode`]).
+/// non-finite Jacobian at the converged point; [`Error::DimensionMismatch`] if the map's
+/// [`PoincareMap::coordinates`] do not match its dimension; integrator errors (a non-finite
+/// seed is [`Error::Ode`]).
 ///
 /// # Panics
 /// If `seed.len() != map.dim()`.
@@ -397,6 +426,8 @@ pub fn find_fixed_point<M: PoincareMap + ?Sized>(
             MapOutcome::Failed { .. } => break,
         }
     }
+    let coordinates = map.coordinates();
+    let coordinates = &coordinates;
     let mut fallback_used = false;
     let mut it = 0;
     loop {
@@ -408,11 +439,13 @@ pub fn find_fixed_point<M: PoincareMap + ?Sized>(
             // Jacobian or return time is a typed error, never NaN inside `Ok`
             ensure_finite("return time", duration)?;
             let eigenvalues = try_sorted_eigenvalues(&jac)?;
+            let modes = FloquetModes::new(&jac, coordinates.clone())?;
             Ok(FixedPoint {
                 z,
                 duration,
                 jacobian: jac,
                 eigenvalues,
+                modes,
                 residual: res,
                 iterations,
             })

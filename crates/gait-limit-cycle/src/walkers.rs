@@ -23,6 +23,7 @@ use nalgebra::{DMatrix, Matrix2, Vector2};
 use phs_core::ode::Direction;
 
 use crate::error::{Result, ensure_in_open, ensure_positive};
+use crate::floquet::SectionCoordinate;
 use crate::flow::Autonomous;
 use crate::hybrid::{FailureMode, GuardAction, HybridSystem};
 use crate::poincare::SectionChart;
@@ -273,6 +274,13 @@ impl SectionChart for SimplestWalker {
     fn project(&self, x: &[f64], z: &mut [f64]) {
         z[0] = x[0];
         z[1] = x[2];
+    }
+    /// `θ` (rad) and `θ̇` (rad per time unit √(L/g)) after heel strike.
+    fn coordinates(&self) -> Vec<SectionCoordinate> {
+        vec![
+            SectionCoordinate::new("θ", "rad"),
+            SectionCoordinate::new("θ̇", "rad·√(g/L)"),
+        ]
     }
     fn lift_jacobian(&self, z: &[f64], j: &mut DMatrix<f64>) {
         j.fill(0.0);
@@ -666,5 +674,13 @@ impl SectionChart for CompassWalker {
         z[0] = x[0];
         z[1] = x[2];
         z[2] = x[3];
+    }
+    /// `θ` (rad), `θ̇` and `φ̇` (rad/s) after heel strike.
+    fn coordinates(&self) -> Vec<SectionCoordinate> {
+        vec![
+            SectionCoordinate::new("θ", "rad"),
+            SectionCoordinate::new("θ̇", "rad/s"),
+            SectionCoordinate::new("φ̇", "rad/s"),
+        ]
     }
 }

@@ -1320,6 +1320,107 @@ fn theta_block(j: &nalgebra::DMatrix<f64>) -> nalgebra::DMatrix<f64> {
     j.view((0, 0), (2, 2)).into_owned()
 }
 
+/// ASCII stem of a section coordinate for CSV headers (`θ̇` → `theta_dot`, `δ_st` → `delta_st`).
+fn coordinate_stem(name: &str) -> String {
+    let mut out = String::new();
+    for c in name.chars() {
+        match c {
+            'θ' => out.push_str("theta"),
+            'φ' => out.push_str("phi"),
+            'δ' => out.push_str("delta"),
+            'ℓ' => out.push('l'),
+            'ż' => out.push_str("z_dot"),
+            '\u{307}' => out.push_str("_dot"),
+            c if c.is_ascii_alphanumeric() || c == '_' => out.push(c),
+            _ => out.push('_'),
+        }
+    }
+    out
+}
+
+/// The Floquet modes of fixed points at several slopes as a data table: one row per slope and
+/// mode (by decreasing |λ|), the multiplier, its residual, and per section coordinate the
+/// eigenvector component (real, imaginary) and its weight |v_i|².
+pub(super) fn floquet_table(stem: &str, per_slope: &[(f64, &glc::FloquetModes)]) -> DataTable {
+    let coords = per_slope
+        .first()
+        .map_or(&[][..], |(_, m)| &m.coordinates[..]);
+    let mut cols: Vec<String> = [
+        "gamma_rad",
+        "mode",
+        "multiplier_re",
+        "multiplier_im",
+        "modulus",
+        "residual",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    for c in coords {
+        let s = coordinate_stem(&c.name);
+        cols.extend([
+            format!("v_{s}_re"),
+            format!("v_{s}_im"),
+            format!("weight_{s}"),
+        ]);
+    }
+    let mut rows = Vec::new();
+    for (g, modes) in per_slope {
+        for (k, m) in modes.modes.iter().enumerate() {
+            let mut r = vec![
+                *g,
+                k as f64,
+                m.multiplier.re,
+                m.multiplier.im,
+                m.modulus,
+                m.residual,
+            ];
+            for (v, w) in m.vector.iter().zip(m.weights()) {
+                r.extend([v.re, v.im, w]);
+            }
+            rows.push(r);
+        }
+    }
+    let names: Vec<&str> = cols.iter().map(String::as_str).collect();
+    DataTable::new(stem, &names, rows)
+}
+
+/// The coordinates carrying at least 1 % of a mode's weight |v_i|², largest first, e.g.
+/// `φ̇ 81 %, θ̇ 18 %, θ 1 %`.
+pub(super) fn mode_weights(modes: &glc::FloquetModes, k: usize) -> String {
+    let m = &modes.modes[k];
+    let mut w: Vec<(usize, f64)> = m.weights().into_iter().enumerate().collect();
+    w.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    w.iter()
+        .filter(|(_, x)| *x >= 0.01)
+        .map(|(i, x)| format!("{} {:.0} %", modes.coordinates[*i].name, 100.0 * x))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Largest residual of the modes and largest distance of their multipliers from the fixed
+/// point's (nalgebra) eigenvalues relative to ‖J‖_F, over several fixed points.
+pub(super) fn floquet_defects<'a>(fps: impl IntoIterator<Item = &'a FixedPoint>) -> (f64, f64) {
+    fps.into_iter().fold((0.0_f64, 0.0_f64), |(r, d), fp| {
+        let scale = fp.jacobian.norm().max(f64::MIN_POSITIVE);
+        let dist = fp
+            .modes
+            .modes
+            .iter()
+            .zip(&fp.eigenvalues)
+            .map(|(m, z)| (m.multiplier - z).norm() / scale)
+            .fold(0.0, f64::max);
+        (r.max(fp.modes.max_residual()), d.max(dist))
+    })
+}
+
+/// Bound of the Floquet residual checks: 100 ε, a backward-stable eigensolver's residual
+/// `‖J v − λ v‖₂ / ‖J‖_F` on matrices of size ≤ 12 is a small multiple of n ε.
+pub(super) const FLOQUET_RESIDUAL_BOUND: f64 = 100.0 * f64::EPSILON;
+/// Bound of the multiplier agreement checks: faer's and nalgebra's eigenvalues of the same
+/// Jacobian relative to ‖J‖_F, both backward stable: condition number × a few ε.
+pub(super) const FLOQUET_AGREEMENT_BOUND: f64 = 1e-10;
+
 fn table_2_1(ctx: &Ctx) -> Result<ChapterPart> {
     let id = "ch2.table_2_1_eigenvalues";
     let er = e(id);
@@ -1348,10 +1449,12 @@ fn table_2_1(ctx: &Ctx) -> Result<ChapterPart> {
     let mut falls = Vec::new();
     let mut rows = Vec::new();
     let mut spread_notes = Vec::new();
+    let mut table_fps = Vec::new();
     for (row, &(gp, l1p, l2p)) in TABLE_2_1.iter().enumerate() {
         let g = parse(gp);
         let map = compass_map(g).map_err(&er)?;
         let fp = fixed_point(&map, &nearest_z(&branch, g)).map_err(&er)?;
+        table_fps.push((g, fp.clone()));
         let ev = &fp.eigenvalues;
         let (big, small) = extreme_eigs(ev);
         let block_ev = glc::sorted_eigenvalues(&theta_block(&fp.jacobian));
@@ -1476,6 +1579,69 @@ fn table_2_1(ctx: &Ctx) -> Result<ChapterPart> {
         ]);
         let _ = row;
     }
+    // Floquet modes of the four fixed points: which coordinates the slowest mode moves.
+    let (floquet_residual, floquet_agreement) = floquet_defects(table_fps.iter().map(|(_, f)| f));
+    part.claims.push(Claim::check_bound(
+        "ch2.table_2_1.floquet_residual",
+        2,
+        "Floquet modes of the 3-D stride-map Jacobians at the four Table 2.1 slopes (faer \
+         eigenvectors): largest relative residual ‖J v − λ v‖₂ / ‖J‖_F (bound 100 ε, backward \
+         stability)",
+        floquet_residual,
+        FLOQUET_RESIDUAL_BOUND,
+        "",
+    ));
+    part.claims.push(Claim::check_bound(
+        "ch2.table_2_1.floquet_multipliers_agree",
+        2,
+        "The multipliers of the Floquet modes (faer) equal the eigenvalues of the same Jacobians \
+         (nalgebra's Schur form) at the four slopes: largest |Δλ| / ‖J‖_F (bound 1e-10: \
+         condition number × a few ε)",
+        floquet_agreement,
+        FLOQUET_AGREEMENT_BOUND,
+        "",
+    ));
+    let mode_refs: Vec<(f64, &glc::FloquetModes)> =
+        table_fps.iter().map(|(g, f)| (*g, &f.modes)).collect();
+    part.tables
+        .push(floquet_table("table_2_1_floquet_modes", &mode_refs));
+    let slow: Vec<String> = table_fps
+        .iter()
+        .map(|(g, f)| {
+            format!(
+                "γ = {g}: λ₁ = {} ({})",
+                fmt_eigs(&f.eigenvalues[..1]),
+                mode_weights(&f.modes, 0)
+            )
+        })
+        .collect();
+    let dominant: Vec<&str> = table_fps
+        .iter()
+        .filter_map(|(_, f)| f.modes.slowest())
+        .map(|m| m.dominant_coordinate())
+        .map(|i| table_fps[0].1.modes.coordinates[i].name.as_str())
+        .collect();
+    let same = dominant.windows(2).all(|w| w[0] == w[1]);
+    let floquet_note = format!(
+        " Floquet modes (eigenvectors of the 3-D Jacobian; table table_2_1_floquet_modes): the \
+         slowest mode, of the multiplier of largest modulus, moves mostly {} ({}); weights \
+         |v_i|² of the unit eigenvector with θ in rad and θ̇, φ̇ in rad/s. At γ = 0.018, beyond \
+         the period doubling, that mode is the unstable flip direction.",
+        if same {
+            format!(
+                "{} at all four slopes",
+                dominant.first().copied().unwrap_or("—")
+            )
+        } else {
+            format!("{} at the four slopes", dominant.join(", "))
+        },
+        slow.join("; ")
+    );
+    let slow_snapshot: Vec<Vec<f64>> = table_fps
+        .iter()
+        .filter_map(|(_, f)| f.modes.slowest())
+        .map(|m| m.weights())
+        .collect();
     // γ = 0.018 lies beyond the period doubling: the printed stable eigenvalues can only be
     // those of a period-2 gait's two-step map S².
     let g18 = 0.018;
@@ -1616,6 +1782,7 @@ fn table_2_1(ctx: &Ctx) -> Result<ChapterPart> {
                  2-D block, 2 = central 3-D, 3 = central 2-D block."
         .to_string();
     part.note = shared;
+    part.note.push_str(&floquet_note);
     if !falls.is_empty() {
         part.note.push_str(&format!(
             " A perturbed stride falls (reading undefined, no entry reproduced) at {}.",
@@ -1935,7 +2102,8 @@ fn table_2_1(ctx: &Ctx) -> Result<ChapterPart> {
         "ch2_table_2_1_eigenvalues",
         &serde_json::json!({"rows": rows, "period_doubling": pd, "last_walking": last_walking,
                             "simplest_period_doubling": spd, "matched": matched,
-                            "two_step": [s2big.re, s2small.re]}),
+                            "two_step": [s2big.re, s2small.re],
+                            "slow_mode_weights": slow_snapshot}),
         5,
     ));
 
@@ -2183,10 +2351,31 @@ fn fig_2_8(ctx: &Ctx) -> Result<ChapterPart> {
     let mut converged_total = 0;
     let mut aspects = Vec::new();
     let mut symmetric = Vec::new();
-    let mut fp12 = None;
+    let mut radial = Vec::new();
+    let mut boundary_rows = Vec::new();
+    // the basin along 16 rays of the scaled plane (φ̇ at its fixed-point value), the boundary
+    // located by bisection: its shape does not depend on the grid's resolution
+    let radial_opts = glc::RadialBasinOptions {
+        directions: 16,
+        s_max: 0.3,
+        scan: ctx.pick(15, 60),
+        tol: 1e-4,
+    };
     for g in [0.007, 0.012] {
         let map = compass_map(g).map_err(&er)?;
         let fp = fixed_point(&map, &nearest_z(&branch, g)).map_err(&er)?;
+        let rb = glc::radial_basin(&map, &fp.z, [0, 1], scale, &radial_opts, &crit).map_err(&er)?;
+        aspects.push(rb.aspect_ratio());
+        for (a, r) in rb.angles.iter().zip(&rb.radii) {
+            boundary_rows.push(vec![
+                g,
+                *a,
+                *r,
+                r * scale[0] * a.cos(),
+                r * scale[1] * a.sin(),
+            ]);
+        }
+        radial.push(rb);
         let grid = BasinGrid {
             axes: [0, 1],
             ranges: [[-0.4 * 0.25, 0.4 * 0.25], [-0.8 * 0.5, 0.8 * 0.5]],
@@ -2226,7 +2415,6 @@ fn fig_2_8(ctx: &Ctx) -> Result<ChapterPart> {
         let b = BasinResult { grid, cells };
         survived_total += outcome.iter().filter(|o| o.0).count();
         converged_total += outcome.iter().filter(|o| o.0 && o.1).count();
-        aspects.push(aspect(&b, scale));
         let inside: Vec<usize> = (0..nc * nc).filter(|&k| outcome[k].0).collect();
         let mirrored = inside
             .iter()
@@ -2258,10 +2446,18 @@ fn fig_2_8(ctx: &Ctx) -> Result<ChapterPart> {
                 })
                 .collect(),
         ));
-        if g == 0.012 {
-            fp12 = Some((map, fp));
-        }
     }
+    part.tables.push(DataTable::new(
+        "fig_2_8_basin_boundary",
+        &[
+            "gamma_rad",
+            "angle_rad",
+            "radius_scaled",
+            "dtheta_rad",
+            "dthetadot_rad_s",
+        ],
+        boundary_rows,
+    ));
     let model_doc = "docs/models/walkers.md#rigid-contact-limit-and-table-21";
     let choice = "rigid-contact limit of the report's compliant-ground walker";
     part.claims.push(
@@ -2294,9 +2490,11 @@ fn fig_2_8(ctx: &Ctx) -> Result<ChapterPart> {
             "§2.2.2",
             "The basin of attraction of the passive walker is very narrow",
             Criterion::above(
-                "smaller principal-axis aspect ratio of the walking cells at γ = 0.007 and \
-                 0.012, deviations scaled by θ = 0.4 rad and θ̇ = 0.8 rad/s as in Fig. 2.8 \
-                 (threshold 2, fixed with the simplest-walker check)",
+                "smaller principal-axis aspect ratio of the basin at γ = 0.007 and 0.012: the \
+                 polygon through its boundary along 16 rays of the plane of deviations scaled \
+                 by θ = 0.4 rad and θ̇ = 0.8 rad/s as in Fig. 2.8, each boundary point the \
+                 largest disturbance still walking 50 steps, by bisection to 1e-4 (threshold 2, \
+                 fixed with the simplest-walker check)",
                 narrow,
                 2.0,
             ),
@@ -2343,22 +2541,8 @@ fn fig_2_8(ctx: &Ctx) -> Result<ChapterPart> {
         )),
     );
     // Directional robustness: the distance to the basin boundary depends on the direction
-    // (eight directions of the scaled plane, φ̇ at its fixed-point value).
-    let (map12, fp12) = fp12.expect("γ = 0.012 computed");
-    let dirs: Vec<[f64; 3]> = (0..8)
-        .map(|k| {
-            let a = std::f64::consts::PI * k as f64 / 4.0;
-            [scale[0] * a.cos(), scale[1] * a.sin(), 0.0]
-        })
-        .collect();
-    let radii: Vec<f64> = dirs
-        .par_iter()
-        .map(|d| {
-            glc::largest_disturbance(&map12, &fp12.z, d, 0.3, ctx.pick(15, 60), 1e-4, &crit)
-                .map(|r| r.0)
-        })
-        .collect::<glc::Result<Vec<_>>>()
-        .map_err(&er)?;
+    // (eight directions of the scaled plane, every second ray of the radial basin at 0.012).
+    let radii: Vec<f64> = radial[1].radii.iter().step_by(2).copied().collect();
     let (rmin, rmax) = radii
         .iter()
         .fold((f64::INFINITY, 0.0_f64), |a, &r| (a.0.min(r), a.1.max(r)));

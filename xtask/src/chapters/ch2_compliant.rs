@@ -838,6 +838,7 @@ fn table_2_1(ctx: &Ctx) -> Result<ChapterPart> {
         fixed_point: Vec<f64>,
         residual_below_1e9: bool,
         full_eigs: Vec<[f64; 2]>,
+        slow_mode_weights: Vec<f64>,
         reduced_eigs: Vec<[f64; 2]>,
         rigid_eigs: Vec<[f64; 2]>,
         period: f64,
@@ -873,7 +874,12 @@ fn table_2_1(ctx: &Ctx) -> Result<ChapterPart> {
             .iter()
             .map(|z| [z.re, z.im])
             .collect();
-        let red: Vec<[f64; 2]> = c.reduced_eigenvalues.iter().map(|z| [z.re, z.im]).collect();
+        let red: Vec<[f64; 2]> = c
+            .frozen_block
+            .eigenvalues
+            .iter()
+            .map(|z| [z.re, z.im])
+            .collect();
         let rig: Vec<[f64; 2]> = r.eigenvalues.iter().map(|z| [z.re, z.im]).collect();
         let fmt = |v: &[[f64; 2]], n: usize| {
             v.iter()
@@ -938,12 +944,62 @@ fn table_2_1(ctx: &Ctx) -> Result<ChapterPart> {
             fixed_point: c.fixed_point.z[..3].to_vec(),
             residual_below_1e9: c.fixed_point.residual <= FP_TOL,
             full_eigs: full.into_iter().take(2).collect(),
+            slow_mode_weights: c.modes().modes[0].weights(),
             reduced_eigs: red,
             rigid_eigs: rig.into_iter().take(2).collect(),
             period: c.stride.duration,
             speed: c.stride.speed(),
         });
     }
+    // Floquet modes of the full section map: which coordinates the slowest mode moves
+    let (floquet_residual, floquet_agreement) =
+        super::ch2::floquet_defects(cycles.iter().map(|(_, c, _)| &c.fixed_point));
+    part.claims.push(Claim::check_bound(
+        "ch2.compliant_table_2_1.floquet_residual",
+        2,
+        "Floquet modes of the 8-D section map's Jacobians at the Table 2.1 slopes (faer \
+         eigenvectors): largest relative residual ‖J v − λ v‖₂ / ‖J‖_F (bound 100 ε, backward \
+         stability)",
+        floquet_residual,
+        super::ch2::FLOQUET_RESIDUAL_BOUND,
+        "",
+    ));
+    part.claims.push(Claim::check_bound(
+        "ch2.compliant_table_2_1.floquet_multipliers_agree",
+        2,
+        "The multipliers of the Floquet modes (faer) equal the gait's multipliers (nalgebra's \
+         Schur form of the same Jacobians) at the Table 2.1 slopes: largest |Δλ| / ‖J‖_F \
+         (bound 1e-10: condition number × a few ε)",
+        floquet_agreement,
+        super::ch2::FLOQUET_AGREEMENT_BOUND,
+        "",
+    ));
+    let mode_refs: Vec<(f64, &glc::FloquetModes)> = slopes
+        .iter()
+        .zip(&cycles)
+        .map(|(g, (_, c, _))| (*g, c.modes()))
+        .collect();
+    part.tables.push(super::ch2::floquet_table(
+        "compliant_table_2_1_floquet_modes",
+        &mode_refs,
+    ));
+    let slow: Vec<String> = mode_refs
+        .iter()
+        .map(|(g, m)| {
+            format!(
+                "γ = {g}: λ₁ = {} ({})",
+                fmt_c(m.modes[0].multiplier),
+                super::ch2::mode_weights(m, 0)
+            )
+        })
+        .collect();
+    part.note.push_str(&format!(
+        " Floquet modes of the full map (eigenvectors; table compliant_table_2_1_floquet_modes): \
+         the coordinates the slowest mode (the multiplier of largest modulus) moves, by weight \
+         |v_i|² of the unit eigenvector in SI units (θ in rad, rates in rad/s, penetration and \
+         anchors in m, their rates in m/s): {}.",
+        slow.join("; ")
+    ));
     let stable: Vec<(f64, bool)> = slopes
         .iter()
         .zip(&cycles)
@@ -3572,11 +3628,11 @@ fn table_2_1_hypotheses(ctx: &Ctx) -> Result<ChapterPart> {
                 Some(eig_pair(&c.fixed_point.jacobian)),
                 Some(eig_pair(&rblock)),
                 fixed_point_eigs(&phi0, &rigid.z[..2])?,
-                Some(eig_pair(&c.reduced_jacobian)),
+                Some(eig_pair(&c.frozen_block.jacobian)),
                 reduced(frozen0)?,
                 reduced(rest)?,
                 reduced(rest0)?,
-                Some(eig_pair(&(&c.reduced_jacobian * &scale))),
+                Some(eig_pair(&(&c.frozen_block.jacobian * &scale))),
                 Some(eig_pair(&(&rblock * &scale))),
                 {
                     let j2 = &c.fixed_point.jacobian * &c.fixed_point.jacobian;

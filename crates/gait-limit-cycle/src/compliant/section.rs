@@ -7,6 +7,7 @@ use super::dynamics::Layout;
 use super::model::{CompliantWalker, DIM, I_DELTA, NQ};
 use super::stride::{CompliantOptions, CompliantOutcome, CompliantStride, StrideStart};
 use crate::error::Result;
+use crate::floquet::SectionCoordinate;
 use crate::flow::central_difference_jacobian;
 use crate::hybrid::FailureMode;
 use crate::poincare::{MapOutcome, PoincareMap};
@@ -35,6 +36,29 @@ impl SectionCoords<'_> {
     /// Number of section coordinates (8 rigid legs, 12 compliant legs).
     pub fn dim(&self) -> usize {
         if self.walker.compliant_legs() { 12 } else { 8 }
+    }
+
+    /// Names and units of the section coordinates, in the order of the type's docs.
+    pub fn coordinates(&self) -> Vec<SectionCoordinate> {
+        let mut c = vec![
+            SectionCoordinate::new("θ", "rad"),
+            SectionCoordinate::new("θ̇", "rad/s"),
+            SectionCoordinate::new("φ̇", "rad/s"),
+            SectionCoordinate::new("z", "m"),
+            SectionCoordinate::new("ż", "m/s"),
+            SectionCoordinate::new("v_s", "m/s"),
+            SectionCoordinate::new("δ_st", "m"),
+            SectionCoordinate::new("δ_sw", "m"),
+        ];
+        if self.walker.compliant_legs() {
+            c.extend([
+                SectionCoordinate::new("ℓ_st", "m"),
+                SectionCoordinate::new("ℓ̇_st", "m/s"),
+                SectionCoordinate::new("ℓ_sw", "m"),
+                SectionCoordinate::new("ℓ̇_sw", "m/s"),
+            ]);
+        }
+        c
     }
 
     /// Full state of section coordinates `w` (quadratures zero), level ground.
@@ -251,6 +275,13 @@ impl PoincareMap for CompliantMap<'_> {
         }
     }
 
+    /// The section coordinates ([`SectionCoords::coordinates`]); `θ, θ̇` for the reduced map.
+    fn coordinates(&self) -> Vec<SectionCoordinate> {
+        let mut c = self.coords().coordinates();
+        c.truncate(self.dim());
+        c
+    }
+
     /// The image; with `jacobian` the Jacobian by sensitivities
     /// ([`CompliantMap::apply_with_sensitivity`]).
     fn apply(&self, z: &[f64], jacobian: bool) -> Result<MapOutcome> {
@@ -351,18 +382,48 @@ pub fn walk(
     })
 }
 
-/// A period-one gait of the compliant walker: fixed point of the full section map, its
-/// multipliers, and the report's reduced 2 × 2 Jacobian on `[θ, θ̇]`.
+/// A period-one gait of the compliant walker: the fixed point of the full section map with the
+/// gait's multipliers and Floquet modes, the stride from it, and the report's `[θ, θ̇]` block.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CompliantCycle {
-    /// Fixed point of the full map (section coordinates, [`SectionCoords`]).
+    /// Fixed point of the full map (section coordinates, [`SectionCoords`]) with the Jacobian
+    /// of the full map, the gait's multipliers (`eigenvalues`, also
+    /// [`CompliantCycle::multipliers`]) and its Floquet modes (`modes`, also
+    /// [`CompliantCycle::modes`]).
     pub fixed_point: crate::poincare::FixedPoint,
     /// The stride from the fixed point (ledger, speed, liftoff state).
     pub stride: CompliantStride,
-    /// The 2 × 2 block `∂(θ⁺, θ̇⁺)/∂(θ, θ̇)` of the full Jacobian (other coordinates frozen).
-    pub reduced_jacobian: DMatrix<f64>,
-    /// Eigenvalues of `reduced_jacobian`, by decreasing modulus.
-    pub reduced_eigenvalues: Vec<nalgebra::Complex<f64>>,
+    /// The report's reading on `[θ, θ̇]` with the other coordinates frozen: not multipliers.
+    pub frozen_block: FrozenBlock,
+}
+
+impl CompliantCycle {
+    /// The multipliers of the gait: eigenvalues of the full section map's Jacobian, by
+    /// decreasing modulus.
+    pub fn multipliers(&self) -> &[nalgebra::Complex<f64>] {
+        &self.fixed_point.eigenvalues
+    }
+
+    /// The Floquet modes of the gait: multipliers with their eigenvectors in the section
+    /// coordinates ([`SectionCoords::coordinates`]).
+    pub fn modes(&self) -> &crate::floquet::FloquetModes {
+        &self.fixed_point.modes
+    }
+}
+
+/// The 2 × 2 block `∂(θ⁺, θ̇⁺)/∂(θ, θ̇)` of the full section map's Jacobian: the linearisation
+/// of the map on `[θ, θ̇]` with the other section coordinates (contact state, φ̇, anchors) held
+/// at the fixed point's values, the report's reduced state of §2.2.2.
+///
+/// Holding the contact state and φ̇ fixed while θ and θ̇ move is not an invariant reduction of
+/// the section, so the block's eigenvalues are *not* multipliers of the gait (those are
+/// [`CompliantCycle::multipliers`]); they are what a reduced `[θ, θ̇]` analysis would report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrozenBlock {
+    /// The 2 × 2 block.
+    pub jacobian: DMatrix<f64>,
+    /// Eigenvalues of the block, by decreasing modulus.
+    pub eigenvalues: Vec<nalgebra::Complex<f64>>,
 }
 
 /// Seed of the full section map from a rigid-contact fixed point `(θ, θ̇, φ̇)` of
@@ -424,13 +485,15 @@ pub fn find_cycle(
             return Err(crate::Error::TrajectoryFailed { mode, t });
         }
     };
-    let reduced_jacobian = fixed_point.jacobian.view((0, 0), (2, 2)).into_owned();
-    let reduced_eigenvalues = crate::poincare::sorted_eigenvalues(&reduced_jacobian);
+    let block = fixed_point.jacobian.view((0, 0), (2, 2)).into_owned();
+    let frozen_block = FrozenBlock {
+        eigenvalues: crate::poincare::try_sorted_eigenvalues(&block)?,
+        jacobian: block,
+    };
     Ok(CompliantCycle {
         fixed_point,
         stride,
-        reduced_jacobian,
-        reduced_eigenvalues,
+        frozen_block,
     })
 }
 
