@@ -90,6 +90,11 @@ const NEGLIGIBLE_J_PER_KG: f64 = 0.005;
 /// A.5/A.7 print moments to 0.1 N·m, powers to 0.1 W, A.3 velocities to 0.01 rad/s:
 /// |ΔP| ≤ 0.05 W + 0.05 N·m · |ω| + |M| · 0.005 rad/s ≲ 0.6 W → 0.011 W/kg (56.7 kg).
 const PRINTED_POWER_TOL_W_PER_KG: f64 = 0.011;
+/// §1.1's 180° phase shift of the other leg, tested on the trunk: the two halves of the stride
+/// alike means at least this share of the power of the trunk's vertical oscillation in the even
+/// harmonics of the stride frequency (a shift of exactly half a stride cancels the odd ones;
+/// stride-to-stride variation and marker noise leave some). Nine tenths: our threshold.
+const EVEN_HARMONIC_SHARE: f64 = 0.9;
 /// "Approximately linear": the line explains at least 90 % of the moment's variance.
 const LINEAR_R2: f64 = 0.9;
 /// A linear spring "reproduces" an absorption if its stored energy is within 25 % of it.
@@ -352,8 +357,8 @@ const OTHER_LEG: Spec = Spec {
     id: "ch1.sec_1_1.other_leg_phase_shift",
     source: "§1.1",
     what: "The other leg goes through the same events with a 180° phase shift",
-    printed: Some("180"),
-    unit: "°",
+    printed: None,
+    unit: "",
 };
 const PUSH_OFF_ERRATUM: Spec = Spec {
     id: "ch1.erratum.push_off_instant",
@@ -363,6 +368,72 @@ const PUSH_OFF_ERRATUM: Spec = Spec {
     printed: Some("47"),
     unit: "%",
 };
+
+/// Heights (m) of the Table A.1 marker `name` (its `Y` column, cm in the table), by frame.
+fn a1_marker_height(path: &Path, name: &str) -> std::result::Result<Vec<(i64, f64)>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let lines: Vec<Vec<&str>> = text
+        .lines()
+        .map(|l| l.split(',').map(str::trim).collect())
+        .collect();
+    let at = |line: usize, what: &str| format!("{}, line {}: {what}", path.display(), line + 1);
+    let header = lines
+        .iter()
+        .position(|c| c.first().is_some_and(|x| x.eq_ignore_ascii_case("FRAME")))
+        .ok_or_else(|| at(0, "no FRAME header"))?;
+    let col = lines[header]
+        .iter()
+        .position(|x| x.eq_ignore_ascii_case(name))
+        .ok_or_else(|| at(header, &format!("no {name} column")))?;
+    let axes = lines
+        .get(header + 1)
+        .ok_or_else(|| at(header, "no X/Y row"))?;
+    if axes
+        .get(col + 1)
+        .is_none_or(|x| !x.eq_ignore_ascii_case("Y"))
+    {
+        return Err(at(header + 1, &format!("{name} has no Y column")));
+    }
+    let mut out = Vec::new();
+    for (i, c) in lines.iter().enumerate().skip(header + 2) {
+        let Some(Ok(frame)) = c.first().map(|x| x.parse::<i64>()) else {
+            continue;
+        };
+        let y: f64 = c
+            .get(col + 1)
+            .and_then(|x| x.parse().ok())
+            .filter(|y: &f64| y.is_finite())
+            .ok_or_else(|| at(i, &format!("{name} Y is not a number")))?;
+        out.push((frame, y / 100.0));
+    }
+    Ok(out)
+}
+
+/// Share of the power (one-sided DFT, bins 1..n/2) of `y` over the frames `first..last` (one
+/// stride, `last` excluded, the drift from `first` to `last` removed) in the even harmonics of
+/// the stride frequency; `None` if a frame is missing.
+fn even_harmonic_share(y: &[(i64, f64)], first: i64, last: i64) -> Option<f64> {
+    let at = |f: i64| y.iter().find(|p| p.0 == f).map(|p| p.1);
+    let n = usize::try_from(last - first).ok().filter(|&n| n >= 4)?;
+    let (y0, y1) = (at(first)?, at(last)?);
+    let v: Vec<f64> = (0..n)
+        .map(|i| Some(at(first + i as i64)? - (y0 + (y1 - y0) * i as f64 / n as f64)))
+        .collect::<Option<_>>()?;
+    let mean = v.iter().sum::<f64>() / n as f64;
+    let power = |k: usize| {
+        let (mut re, mut im) = (0.0, 0.0);
+        for (i, x) in v.iter().enumerate() {
+            let a = std::f64::consts::TAU * (k * i % n) as f64 / n as f64;
+            re += (x - mean) * a.cos();
+            im -= (x - mean) * a.sin();
+        }
+        re * re + im * im
+    };
+    let p: Vec<f64> = (1..=n / 2).map(power).collect();
+    let total: f64 = p.iter().sum();
+    let even: f64 = p.iter().skip(1).step_by(2).sum();
+    (total > 0.0).then(|| even / total)
+}
 
 const EVENT_SPECS: [&Spec; 9] = [
     &TOE_OFF,
@@ -547,9 +618,52 @@ fn gait_events(ctx: &Ctx) -> Result<ChapterPart> {
                 to - po
             )),
     );
-    part.claims.push(OTHER_LEG.skipped(
-        "skipped: the Appendix A tables hold the markers and forces of the right leg only",
-    ));
+    let a1 = ctx
+        .gait_data_dir()?
+        .map(|dir| dir.join("winter-appendix-a").join("A1.csv"));
+    let (s_hs, s_next) = (frame(s.heel_strike), frame(s.next_heel_strike));
+    let share = |name: &str| -> Result<f64> {
+        let path = a1.as_deref().ok_or_else(|| {
+            HarnessError::experiment(id, "the A.1 table is needed for the trunk marker")
+        })?;
+        let y = a1_marker_height(path, name).map_err(|e| HarnessError::experiment(id, e))?;
+        even_harmonic_share(&y, s_hs, s_next).ok_or_else(|| {
+            HarnessError::experiment(
+                id,
+                format!(
+                    "{}: the {name} marker lacks frames {s_hs}–{s_next}",
+                    path.display()
+                ),
+            )
+        })
+    };
+    let (rib, hip) = (share("BASE RIB CAGE")?, share("RIGHT HIP")?);
+    part.claims.push(
+        OTHER_LEG
+            .statement(Criterion::at_least(
+                format!(
+                    "share of the power of the trunk's vertical oscillation (A.1 base-of-rib-cage \
+                     marker, frames {s_hs}–{s_next}, linear drift removed) in the even harmonics \
+                     of the stride frequency; holds if at least {EVEN_HARMONIC_SHARE}"
+                ),
+                rib,
+                EVEN_HARMONIC_SHARE,
+            ))
+            .because(Cause::unexplained(
+                "the marker heights were read from Table A.1 and their spectrum over the one \
+                 stride recomputed; the tables hold no marker or force of the left leg",
+            ))
+            .note(format!(
+                "The tables hold the right leg only, so the statement is tested on what both legs \
+                 move: the trunk. If the left leg repeats the right's events half a stride \
+                 later, the trunk's motion repeats every half stride and the odd harmonics \
+                 vanish; a necessary consequence, not a measurement of the left leg's events. \
+                 The right hip marker, which also follows the right leg's pelvic list, has \
+                 {:.0} % of its vertical power in the even harmonics (rib cage: {:.1} %).",
+                100.0 * hip,
+                100.0 * rib
+            )),
+    );
     let (onset, peak) = ankle_generation_onset(&d.cycle, to)?;
     part.claims.push(
         Claim::erratum_value(

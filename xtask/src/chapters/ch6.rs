@@ -15,7 +15,7 @@
 //!
 //! Modelling choices: `docs/models/zmp.md`; errata: `docs/errata/screw-zmp.md`.
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Point3, Vector3};
 use screw_zmp::{
     CentroidalMotion, GroundPlane, Line, Pitch, PointContact, PolygonLocation, STANDARD_GRAVITY,
     Screw, SupportPolygon, UnitAxis, Wrench, ZmpConstruction, ZmpOptions, center_of_pressure,
@@ -773,11 +773,62 @@ fn sec_6_4_cases(cases: usize) -> LibResult<Sec64> {
     })
 }
 
+/// Distances (m) of the intersection point p of DEC1's first condition from the axes, for
+/// the limit p → ∞.
+const LIMIT_DISTANCES: [f64; 4] = [1e1, 1e2, 1e3, 1e4];
+/// The intensities at the farthest point must match the parallel limit to this, relative to
+/// |F|: the deviation falls as (gap/R)² ≤ 1e-8 at R = 1e4 m; 1e-6 leaves room for round-off.
+const LIMIT_TOL: f64 = 1e-6;
+
+/// DEC1's "the second condition is the limit case for p → ∞ of the first": per random case of
+/// three parallel coplanar axes (the second condition), the axes through the same points
+/// turned to meet at p on the force axis, R from the points (the first condition). Returns
+/// (cases where a decomposition exists at every R, its intensities approach those on the
+/// parallel axes monotonically and match them at the largest R; the cases; the largest
+/// deviation at each R).
+fn dec1_limit_cases(cases: usize) -> LibResult<(usize, usize, [f64; 4])> {
+    let mut rng = Uniform(0x0006_0041);
+    let mut worst = [0.0_f64; 4];
+    let mut passed = 0;
+    for _ in 0..cases {
+        let p = Point3::from(rng.vec(1.0));
+        let om = rng.direction();
+        let e = loop {
+            let c = om.cross(&rng.direction());
+            if c.norm() > 0.2 {
+                break c.normalize();
+            }
+        };
+        let (gap, alpha) = (rng.range(0.05, 1.0), rng.range(0.2, 0.8));
+        let v = rng.range(1.0, 300.0);
+        let (r1, r2) = (p, p + e * gap);
+        let r0 = p + e * (gap * alpha);
+        let f = Wrench::pure_force(&line(r0, om)?, v)?;
+        let limit = decompose_onto(&f, &force_on(&line(r1, om)?)?, &force_on(&line(r2, om)?)?)?;
+        let mut ok = limit.relative_residual <= NO_SOLUTION;
+        let mut last = f64::INFINITY;
+        for (k, &dist) in LIMIT_DISTANCES.iter().enumerate() {
+            let far = r0 + om * dist;
+            let (l1, l2) = (line(r1, far - r1)?, line(r2, far - r2)?);
+            let d = decompose_onto(&f, &force_on(&l1)?, &force_on(&l2)?)?;
+            let dev = (0..2)
+                .map(|i| (d.intensities[i] - limit.intensities[i]).abs() / v)
+                .fold(0.0, f64::max);
+            worst[k] = worst[k].max(dev);
+            ok &= d.relative_residual <= NO_SOLUTION && dev < last;
+            last = dev;
+        }
+        passed += usize::from(ok && last <= LIMIT_TOL);
+    }
+    Ok((passed, cases, worst))
+}
+
 fn sec_6_4(ctx: &Ctx) -> Result<ChapterPart> {
     let id = "ch6.sec_6_4_decompositions";
     let err = lib_err(id);
     let cases = ctx.pick(300, 5000);
     let r = sec_6_4_cases(cases).map_err(&err)?;
+    let limit = dec1_limit_cases(cases).map_err(&err)?;
     let st = &r.st;
     let names = [
         "DEC1",
@@ -949,6 +1000,42 @@ fn sec_6_4(ctx: &Ctx) -> Result<ChapterPart> {
     );
     part.claims.push(
         Claim::statement(
+            "ch6.sec_6_4.dec1_parallel_is_limit",
+            6,
+            "§6.4, DEC1",
+            "DEC1: the second condition (parallel axes in one plane) is the limit case for \
+             p → ∞ of the first (axes meeting in p)",
+            all_of(
+                format!(
+                    "parallel coplanar configurations whose axes, turned to meet at p on the \
+                     force axis R = {} m from them, decompose the force at every R, with \
+                     intensities that approach those on the parallel axes as R grows and match \
+                     them to {LIMIT_TOL:.0e} of |F| at the largest R",
+                    LIMIT_DISTANCES
+                        .iter()
+                        .map(|d| format!("{d:.0}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+                limit.0,
+                limit.1,
+            ),
+        )
+        .because(no_cause())
+        .note(format!(
+            "Intensities by least squares onto the unit forces, independently of the rule \
+             functions. Largest deviation from the parallel limit, relative to |F|, at R = {}: \
+             it falls as (gap/R)².",
+            LIMIT_DISTANCES
+                .iter()
+                .zip(limit.2)
+                .map(|(d, w)| format!("{d:.0} m: {w:.1e}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )),
+    );
+    part.claims.push(
+        Claim::statement(
             "ch6.sec_6_4.dec2_unique",
             6,
             "§6.4, DEC2",
@@ -1020,6 +1107,7 @@ fn sec_6_4(ctx: &Ctx) -> Result<ChapterPart> {
             "min_invalid_residual": st.iter().map(|s| s.smallest_invalid_residual).fold(f64::INFINITY, f64::min),
             "theorem1_converse_counterexamples": r.conv1.0,
             "theorem2_converse_counterexamples": r.conv2.0,
+            "dec1_limit_passed": [limit.0, limit.1],
         }),
         4,
     ));
@@ -2136,6 +2224,101 @@ fn falling_pendulum(ankle_h: f64, dt: f64) -> LibResult<(Vec<Vec<f64>>, f64, usi
     Ok((rows, min_d, inside))
 }
 
+/// Accelerations of a rigid foot at rest flat on the ground, touching it at `corners` (sole
+/// plane z = 0), under the generalised load `q` = (f_z, τ_x, τ_y) about the sole origin: the
+/// solution a = (z̈, φ̈_x, φ̈_y) of the frictionless contact problem M a = q + Jᵀλ, λ ≥ 0,
+/// J a ≥ 0, λᵀ J a = 0 (row i of J = (1, y_i, −x_i)), found by enumerating the active sets of at
+/// most three corners. With M positive definite the accelerations are unique. Horizontal
+/// sliding is excluded (friction holds the foot).
+fn foot_accelerations(
+    corners: &[(f64, f64)],
+    m: &Matrix3<f64>,
+    q: &Vector3<f64>,
+) -> Option<Vector3<f64>> {
+    let rows: Vec<Vector3<f64>> = corners
+        .iter()
+        .map(|&(x, y)| Vector3::new(1.0, y, -x))
+        .collect();
+    let tol = 1e-9 * (1.0 + q.norm());
+    let n = rows.len();
+    (0..1usize << n)
+        .filter(|set: &usize| set.count_ones() <= 3)
+        .find_map(|set| {
+            let active: Vec<usize> = (0..n).filter(|i| set >> i & 1 == 1).collect();
+            let k = active.len();
+            let mut kkt = DMatrix::zeros(3 + k, 3 + k);
+            let mut rhs = DVector::zeros(3 + k);
+            kkt.view_mut((0, 0), (3, 3)).copy_from(m);
+            rhs.rows_mut(0, 3).copy_from(q);
+            for (c, &i) in active.iter().enumerate() {
+                for r in 0..3 {
+                    kkt[(r, 3 + c)] = -rows[i][r];
+                    kkt[(3 + c, r)] = rows[i][r];
+                }
+            }
+            let sol = kkt.lu().solve(&rhs)?;
+            let a = Vector3::new(sol[0], sol[1], sol[2]);
+            let pushes = (0..k).all(|c| sol[3 + c] >= -tol);
+            let stays = (0..n).all(|i| active.contains(&i) || rows[i].dot(&a) >= -tol);
+            (pushes && stays && sol.iter().all(|v| v.is_finite())).then_some(a)
+        })
+}
+
+/// §6.2: "the ZMP lying strictly within the support polygon only tells us that the stance foot
+/// will not start to rotate about one of its edges". Random loads through the ankle (force
+/// pressing the foot down, with tangential components, and an ankle torque) on a rigid foot
+/// of random mass and inertia resting flat on its four corners: the ZMP of the ground wrench
+/// that holds it at rest (screw-zmp) against its motion from the contact problem. Returns
+/// (inside: loads, of them not rotating; outside: loads, of them rotating; largest angular
+/// acceleration of an inside load).
+fn foot_rotation_cases(cases: usize, foot: &[Point3<f64>; 4]) -> LibResult<([usize; 4], f64)> {
+    let plane = GroundPlane::horizontal();
+    let poly = SupportPolygon::new(foot, plane, 1e-9)?;
+    let corners: Vec<(f64, f64)> = foot.iter().map(|p| (p.x, p.y)).collect();
+    let mut rng = Uniform(0x0006_0203);
+    let mut counts = [0usize; 4];
+    let mut worst_inside = 0.0_f64;
+    for _ in 0..cases {
+        let mass = rng.range(0.5, 2.0);
+        let com = Point3::new(rng.range(-0.05, 0.1), rng.range(-0.03, 0.03), 0.0);
+        let (ixx, iyy) = (rng.range(1e-3, 1e-2), rng.range(2e-3, 2e-2));
+        let ixy = rng.range(-0.3, 0.3) * (ixx * iyy).sqrt();
+        // kinetic energy of z, φ_x, φ_y with the CoM on the sole plane: v_z = ż + cy φ̇_x − cx φ̇_y
+        let lever = Vector3::new(1.0, com.y, -com.x);
+        let m = lever * lever.transpose() * mass
+            + Matrix3::new(0.0, 0.0, 0.0, 0.0, ixx, ixy, 0.0, ixy, iyy);
+        let fz = rng.range(50.0, 800.0);
+        let f = Vector3::new(rng.range(-0.5, 0.5) * fz, rng.range(-0.5, 0.5) * fz, -fz);
+        let ankle = Point3::new(0.0, 0.0, rng.range(0.0, 0.1));
+        let torque = Vector3::new(rng.range(-0.1, 0.1) * fz, rng.range(-0.25, 0.25) * fz, 0.0);
+        let load = Wrench::from_force_at_point(&ankle, &f)?
+            .plus(&Wrench::new(torque, Vector3::zeros())?)
+            .plus(&Wrench::from_force_at_point(
+                &com,
+                &Vector3::new(0.0, 0.0, -mass * STANDARD_GRAVITY),
+            )?);
+        let ground = load.scaled(-1.0)?;
+        let z = zmp_on_plane(&ground, &plane, &ZmpOptions::default())?;
+        let q = Vector3::new(load.force().z, load.moment().x, load.moment().y);
+        // no solution of the contact problem counts against both statements
+        let spin = foot_accelerations(&corners, &m, &q).map_or(f64::NAN, |a| a.y.hypot(a.z));
+        let bound = 1e-9 * (1.0 + q.norm() / mass);
+        match poly.location(&z.point) {
+            PolygonLocation::Inside => {
+                counts[0] += 1;
+                counts[1] += usize::from(spin <= bound);
+                worst_inside = worst_inside.max(if spin.is_nan() { f64::INFINITY } else { spin });
+            }
+            PolygonLocation::Outside => {
+                counts[2] += 1;
+                counts[3] += usize::from(spin > bound);
+            }
+            PolygonLocation::OnEdge => {}
+        }
+    }
+    Ok((counts, worst_inside))
+}
+
 /// Ankle heights above the sole of the §6.2 example 1 (m): 0 is the report's idealisation.
 const ANKLE_HEIGHTS: [f64; 5] = [0.0, 0.04, 0.08, 0.12, 0.2];
 
@@ -2186,10 +2369,50 @@ fn sec_6_2_polygon(ctx: &Ctx) -> Result<ChapterPart> {
         .map_err(&err)?;
         on_edge += usize::from(poly.location(&z.point) == PolygonLocation::OnEdge);
     }
+    let (rot, rot_worst) = foot_rotation_cases(ctx.pick(400, 4000), &foot).map_err(&err)?;
     let mut part = ChapterPart::new();
     part.note = "Foot: 0.25 m × 0.1 m, from 0.1 m behind to 0.15 m ahead of the ankle; ZMP \
                  classified with a 1 nm edge band (docs/models/zmp.md)."
         .to_string();
+    part.claims.push(
+        Claim::statement(
+            "ch6.sec_6_2.zmp_inside_foot_does_not_rotate",
+            6,
+            "§6.2",
+            "“The ZMP lying strictly within the support polygon only tells us that the stance \
+             foot … will not start to rotate about one of its edges”",
+            all_of(
+                "random loads through the ankle on a rigid foot at rest on its four corners \
+                 whose ZMP is strictly inside the foot and under which the foot does not start \
+                 to rotate (angular acceleration zero in the unilateral contact problem)",
+                rot[1],
+                rot[0],
+            ),
+        )
+        .because(Cause::unexplained(
+            "the contact problem was solved by enumerating the active corner sets; the ZMP was \
+             computed by screw-zmp from the wrench that holds the foot at rest",
+        ))
+        .note(format!(
+            "Foot 0.5–2 kg with random centre of mass and inertia, load 50–800 N pressing down \
+             with tangential parts up to half of it at an ankle 0–0.1 m above the sole, ankle \
+             torques moving the ZMP up to 0.25 m; frictional contact (no sliding). Largest \
+             angular acceleration of a load with the ZMP inside: {rot_worst:.1e} rad/s². That \
+             it tells nothing about falling is the two examples."
+        )),
+    );
+    part.claims.push(Claim::check(
+        "ch6.sec_6_2.zmp_outside_foot_rotates",
+        6,
+        "The converse, which the report does not state: a load whose ZMP would lie outside the \
+         foot makes it start to rotate about an edge",
+        all_of(
+            "random loads of the same set with the ZMP outside the foot under which the foot's \
+             angular acceleration is not zero",
+            rot[3],
+            rot[2],
+        ),
+    ));
     part.claims.push(
         Claim::statement(
             "ch6.sec_6_2.unactuated_ankle_falls_with_zmp_inside",
@@ -2292,6 +2515,7 @@ fn sec_6_2_polygon(ctx: &Ctx) -> Result<ChapterPart> {
             "fall_time_s": round_to(t_fall, 0.01),
             "edge_loads_on_edge": on_edge,
             "inside_samples": [inside, samples],
+            "foot_rotation_inside_outside": rot,
             "ankle_height_sensitivity": sens.iter().map(|(h, m)| vec![*h, *m]).collect::<Vec<_>>(),
         }),
         4,

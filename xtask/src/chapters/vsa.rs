@@ -4,7 +4,7 @@
 
 use nalgebra::DVector;
 use phs_core::ode::{Method, NoEvents, Record, SolverOptions, solve};
-use phs_core::{LedgerMethod, simulate_ledger};
+use phs_core::{LedgerMethod, PortHamiltonian, simulate_ledger};
 use vsa_designs::printed;
 use vsa_designs::{
     Antagonistic, BuiltinDesign, Configuration, DatasheetSpec, LoadParams, QuadraticSpringParams,
@@ -730,6 +730,31 @@ fn vsa_load_energy(ctx: &Ctx) -> Result<ChapterPart> {
             .line(&format!("{slug}: H − H(0)"), pts)
             .dashed(&format!("{slug}: ∫yᵀu"), pts_w);
     }
+    let (skew, flow) = eq_3_21_structure(id, ctx.pick(50, 500))?;
+    part.claims.push(Claim::statement(
+        "ch3.eq_3_21.j_skew_symmetric",
+        3,
+        "(3.21), (3.22)",
+        "The interconnection matrix J(x) of the VSA with a load (3.21) is skew-symmetric, so \
+         the Dirac structure conserves power (eᵀJ(x)e = 0 for every effort e)",
+        Criterion::at_most(
+            "max over states of the four designs and random efforts of max(|J + Jᵀ|, |eᵀJe| / \
+             |e|²) / max(1, max|J|), J as (3.21) assembles it from each design's B(q, r); bound: \
+             round-off of the products",
+            skew,
+            EXACT_BOUND,
+        ),
+    ));
+    part.claims.push(Claim::check_bound(
+        "ch3.eq_3_21.flow_is_the_vsa_with_load",
+        3,
+        "ẋ = J(x)∂H/∂x + g(x)u (3.21) is the VSA with its load: ṗ equals the output force F of \
+         the design (3.19)–(3.20), ṡ the rate of λ(q, r) along (q̇, ṙ = p/m) by central \
+         differences; max relative deviation over the sampled states",
+        flow,
+        FD_BOUND,
+        "",
+    ));
     part.figures.push(Figure::new(
         "eq_3_22_vsa_load_energy",
         None,
@@ -745,6 +770,57 @@ fn vsa_load_energy(ctx: &Ctx) -> Result<ChapterPart> {
     part.snapshots
         .push(Snapshot::new("ch3_vsa_load_energy", &snap, 4));
     Ok(part)
+}
+
+/// Central differences of λ(q, r) with step 1e-5: truncation ~1e-10 and round-off ~1e-11
+/// relative on O(1) springs; 1e-7 leaves margin for the steeper corners of the domains.
+const FD_BOUND: f64 = 1e-7;
+
+/// (3.21) at `samples` states per design: the skew-symmetry defect of J (and the power eᵀJe
+/// of random efforts), and the largest deviation of the flow from the design's force and from
+/// central differences of λ(q, r).
+fn eq_3_21_structure(id: &str, samples: usize) -> Result<(f64, f64)> {
+    let (mut skew, mut flow) = (0.0_f64, 0.0_f64);
+    let h = 1e-5;
+    for d in BuiltinDesign::report_d5_1() {
+        let sys = VsaWithLoad::new(d, LoadParams { mass: 0.5 }).map_err(|e| fail(id, e))?;
+        let (m, n) = (d.dims().springs, d.dims().dof);
+        for i in 0..samples {
+            let u: [f64; 6] = low_discrepancy(i);
+            let c = d
+                .sample_configuration([u[0], u[1], u[2]])
+                .map_err(|e| fail(id, e))?;
+            let s = d.spring_state(&c).map_err(|e| fail(id, e))?;
+            let p = 2.0 * u[3] - 1.0;
+            let mut xv: Vec<f64> = s.iter().copied().collect();
+            xv.push(p);
+            xv.extend(c.q().iter());
+            xv.push(c.r());
+            let x = DVector::from_vec(xv);
+            let j = sys.structure(&x).as_matrix().clone();
+            let scale = j.amax().max(1.0);
+            let e = DVector::from_fn(x.len(), |k, _| {
+                ((k as f64 + 1.0) * (1.0 + u[4]) * 7.1).sin() + u[5]
+            });
+            let power = (e.dot(&(&j * &e)) / e.norm_squared()).abs();
+            skew = skew.max((&j + j.transpose()).amax().max(power) / scale);
+            let qd = DVector::from_vec(vec![2.0 * u[4] - 1.0, 2.0 * u[5] - 1.0]);
+            let xd = sys.dynamics(&x, &qd);
+            let force = d.force(&c).map_err(|e| fail(id, e))?;
+            flow = flow.max(rel(xd[m], force));
+            let r_dot = p / sys.load().mass;
+            let at = |t: f64| -> Result<DVector<f64>> {
+                let q: Vec<f64> = (0..n).map(|k| c.q()[k] + t * qd[k]).collect();
+                let cc = Configuration::new(&q, c.r() + t * r_dot).map_err(|e| fail(id, e))?;
+                d.spring_state(&cc).map_err(|e| fail(id, e))
+            };
+            let fd = (at(h)? - at(-h)?) / (2.0 * h);
+            for k in 0..m {
+                flow = flow.max(rel(xd[k], fd[k]));
+            }
+        }
+    }
+    Ok((skew, flow))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1203,6 +1279,42 @@ fn mu_designs(ctx: &Ctx) -> Result<ChapterPart> {
             ),
         ));
     }
+    // (4.9): ṡ_r⊥ = 0 — the output's rate has no component along b⊥. Any frame whose first
+    // column spans im B has it by construction; what can fail is that the printed frame S_b
+    // of §4.5.2 has its b∥ along B, so it is judged with the printed S_b (quadratic springs).
+    let mut sr_perp = 0.0_f64;
+    for i in 0..samples {
+        let u: [f64; 3] = low_discrepancy(i);
+        for d in [ag, vsj] {
+            let c = d.sample_configuration(u).map_err(|e| fail(id, e))?;
+            let (_, b) = d.jacobians(&c).map_err(|e| fail(id, e))?;
+            let s = d.spring_state(&c).map_err(|e| fail(id, e))?;
+            let Some(inv) = printed::quadratic_sb(1.0, s[0], s[1]).try_inverse() else {
+                sr_perp = f64::INFINITY;
+                continue;
+            };
+            // ṡ_r^b = S_b⁻¹ B ṙ with ṙ = 1: the b⊥ component relative to the b∥ one
+            let srb = inv * nalgebra::Vector2::new(b[0], b[1]);
+            let size = (srb[0].abs() + srb[1].abs()).max(f64::MIN_POSITIVE);
+            sr_perp = sr_perp.max(srb[1].abs() / size);
+        }
+    }
+    part.claims.push(Claim::statement(
+        "ch4.eq_4_9.s_dot_r_perp_zero",
+        4,
+        "(4.9), §4.5.2",
+        "“The element ṡ_r⊥ is zero by construction of the coordinate set”: with the printed \
+         frame S_b of the quadratic-spring designs the output's rate B ṙ has no component along \
+         b⊥ (antagonistic design, VSJ)",
+        Criterion::at_most(
+            format!(
+                "max over {samples} configurations per design of |ṡ_r⊥| / (|ṡ_r∥| + |ṡ_r⊥|), \
+                 ṡ_r^b = S_b⁻¹ B ṙ with the printed S_b and our B(q, r)"
+            ),
+            sr_perp,
+            EXACT_BOUND,
+        ),
+    ));
     // Chapter-4 restatements of the forces of designs III and IV (§4.5.2, §4.5.3).
     let (k, rad) = (1.0, 1.0);
     let (mut ag_ch4_force, mut vsj_ch4_force) = (0.0_f64, 0.0_f64);
