@@ -620,7 +620,32 @@ fn grid(ctx: &Ctx) -> Result<ChapterPart> {
             rows,
         ));
     }
-    claims(&mut part, &ks, &fs, &at);
+    // damping sensitivity: both concepts at the softest and stiffest grid stiffness that are
+    // not the extremes, at one frequency (4 Hz; quick mode: the only one)
+    let jf = fs.iter().position(|&f| f == 4.0).unwrap_or(0);
+    let f_sens = fs[jf];
+    let sens_ks: Vec<f64> = if ks.len() > 2 {
+        vec![ks[1], ks[ks.len() - 2]]
+    } else {
+        ks.clone()
+    };
+    let sens_specs: Vec<(LegConcept, Design)> = concepts
+        .iter()
+        .flat_map(|&c| sens_ks.iter().map(move |&k| (c, Design::at(k, f_sens))))
+        .collect();
+    let varied = damping_runs(ctx, id, &sens_specs, &opts)?;
+    let sens = DampingSensitivity {
+        frequency: fs[jf],
+        cells: sens_specs
+            .iter()
+            .zip(&varied)
+            .map(|(&(c, d), v)| {
+                let ik = ks.iter().position(|&k| k == d.stiffness).unwrap_or(0);
+                (c, d.stiffness, [v[0], at(c, ik, jf).metrics, v[1]])
+            })
+            .collect(),
+    };
+    claims(&mut part, &ks, &fs, &at, &sens);
     #[derive(Serialize)]
     struct SnapCell {
         concept: u32,
@@ -693,6 +718,7 @@ fn claims<'a>(
     ks: &[f64],
     fs: &[f64],
     at: &dyn Fn(LegConcept, usize, usize) -> &'a Cell,
+    sens: &DampingSensitivity,
 ) {
     let c1 = LegConcept::Slip;
     let c2 = LegConcept::Insect;
@@ -924,9 +950,17 @@ fn claims<'a>(
             damping_choice,
             DOC_LEGS,
             format!(
-                "per frequency (cells with concept 2 higher): {}; the damping and geometry were \
-                 not varied",
-                per_freq(&more_e)
+                "per frequency (cells with concept 2 higher): {}; {}; {GEOMETRY_FIXED}",
+                per_freq(&more_e),
+                sens.text(
+                    "W⁺ per stance",
+                    |m| m.energy_per_stance,
+                    "J",
+                    &format!(
+                        "concept 2 higher at {} of the stiffnesses",
+                        sens.concept_2_higher(|m| m.energy_per_stance)
+                    )
+                )
             ),
         ))
         .note(format!(
@@ -956,9 +990,17 @@ fn claims<'a>(
             damping_choice,
             DOC_LEGS,
             format!(
-                "per frequency (cells with concept 2 higher): {}; the damping and geometry were \
-                 not varied",
-                per_freq(&more_d)
+                "per frequency (cells with concept 2 higher): {}; {}; {GEOMETRY_FIXED}",
+                per_freq(&more_d),
+                sens.text(
+                    "dissipation per stance",
+                    |m| m.dissipated_per_stance,
+                    "J",
+                    &format!(
+                        "concept 2 higher at {} of the stiffnesses",
+                        sens.concept_2_higher(|m| m.dissipated_per_stance)
+                    )
+                )
             ),
         ))
         .note(format!(
@@ -1028,7 +1070,16 @@ fn claims<'a>(
                 DOC_LEGS,
                 format!(
                     "ε over the standing runs {lo:.2}–{hi:.2}; the verdict per frequency is in \
-                     the note; the damping and geometry were not varied"
+                     the note; {}; {GEOMETRY_FIXED}",
+                    sens.text(
+                        "ε",
+                        |m| m.specific_resistance,
+                        "",
+                        &format!(
+                            "concept {n}'s stiffer run more efficient: {}",
+                            sens.stiffer_lower(c, |m| m.specific_resistance)
+                        )
+                    )
                 ),
             ))
             .note(format!(
@@ -1059,8 +1110,18 @@ fn claims<'a>(
             .because(Cause::model_choice(
                 damping_choice,
                 DOC_LEGS,
-                "the verdict per frequency is in the note; the damping and geometry were not \
-                 varied",
+                format!(
+                    "the verdict per frequency is in the note; {}; {GEOMETRY_FIXED}",
+                    sens.text(
+                        "dissipation per stance",
+                        |m| m.dissipated_per_stance,
+                        "J",
+                        &format!(
+                            "concept {n}'s stiffer run dissipates less: {}",
+                            sens.stiffer_lower(c, |m| m.dissipated_per_stance)
+                        )
+                    )
+                ),
             ))
             .note(format!(
                 "pairs with the stiffer run dissipating less, per frequency: {per}"
@@ -1123,7 +1184,18 @@ fn claims<'a>(
         .because(Cause::model_choice(
             damping_choice,
             DOC_LEGS,
-            format!("the same ratio for concept 1 is {q1:.2}; the damping and geometry were not varied"),
+            format!(
+                "the same ratio for concept 1 is {q1:.2}; {}; {GEOMETRY_FIXED}",
+                sens.text(
+                    "dissipation per stance",
+                    |m| m.dissipated_per_stance,
+                    "J",
+                    &format!(
+                        "concept 2's stiffer run dissipates less: {}",
+                        sens.stiffer_lower(c2, |m| m.dissipated_per_stance)
+                    )
+                )
+            ),
         ))
         .note(format!(
             "median velocity {med:.2} m/s; dissipation per stance {d_in:.3} J in the region, \
@@ -1179,8 +1251,15 @@ fn claims<'a>(
             .because(Cause::model_choice(
                 damping_choice,
                 DOC_LEGS,
-                "the slope per stiffness is in the note; the damping and geometry were not \
-                 varied",
+                format!(
+                    "the slope per stiffness is in the note; {}; {GEOMETRY_FIXED}",
+                    sens.text(
+                        "recovered energy per stance",
+                        |m| m.recovered_per_stance,
+                        "J",
+                        &format!("velocity {}", sens.values(|m| m.forward_velocity, "m/s"))
+                    )
+                ),
             ))
             .note(format!("slopes per stiffness: {per}")),
         );
@@ -1230,6 +1309,38 @@ fn claims<'a>(
     for (c, n) in [(c1, 1), (c2, 2)] {
         let ok =
             |ik: usize, jf: usize| stand(c, ik, jf).is_some_and(|m| m.smooth && m.mean_pitch > 0.0);
+        // the thresholds halved and doubled: the two measures below, re-judged on the same runs
+        let judged = |factor: f64| {
+            let ok = |ik: usize, jf: usize| stand(c, ik, jf).is_some_and(|m| smooth_at(&m, factor));
+            let rows = (0..ks.len())
+                .filter(|&ik| (0..fs.len()).any(|jf| ok(ik, jf)))
+                .count();
+            let fixed = (0..ks.len())
+                .map(|ik| (0..fs.len()).filter(|&jf| ok(ik, jf)).count())
+                .max()
+                .unwrap_or(0);
+            let scheduled = (0..fs.len())
+                .filter(|&jf| (0..ks.len()).any(|ik| ok(ik, jf)))
+                .count();
+            let smooth = cells().filter(|&(ik, jf)| ok(ik, jf)).count();
+            (rows, scheduled as i64 - fixed as i64, smooth)
+        };
+        let scaled: Vec<_> = [0.5, 1.0, 2.0].into_iter().map(judged).collect();
+        let thresholds = format!(
+            "thresholds halved / as chosen / doubled (2 mm, 0.015 rad / 4 mm, 0.03 rad / 8 mm, \
+             0.06 rad): smooth nose-up runs {} / {} / {}, stiffness settings with one {} / {} / \
+             {} of {}, frequencies gained by choosing the stiffness per frequency {} / {} / {}",
+            scaled[0].2,
+            scaled[1].2,
+            scaled[2].2,
+            scaled[0].0,
+            scaled[1].0,
+            scaled[2].0,
+            ks.len(),
+            scaled[0].1,
+            scaled[1].1,
+            scaled[2].1
+        );
         let rows_with = (0..ks.len())
             .filter(|&ik| (0..fs.len()).any(|jf| ok(ik, jf)))
             .count();
@@ -1261,10 +1372,7 @@ fn claims<'a>(
             .because(Cause::model_choice(
                 smooth_choice,
                 DOC_SMOOTH,
-                format!(
-                    "{n_smooth} of the {n_standing} standing runs are smooth and nose up; the \
-                     thresholds were not varied"
-                ),
+                format!("{n_smooth} of the {n_standing} standing runs are smooth and nose up; {thresholds}"),
             )),
         );
         let fixed = (0..ks.len())
@@ -1298,10 +1406,7 @@ fn claims<'a>(
             .because(Cause::model_choice(
                 smooth_choice,
                 DOC_SMOOTH,
-                format!(
-                    "{n_smooth} of the {n_standing} standing runs are smooth and nose up; the \
-                     thresholds were not varied"
-                ),
+                format!("{n_smooth} of the {n_standing} standing runs are smooth and nose up; {thresholds}"),
             )),
         );
     }
@@ -1315,3 +1420,125 @@ pub(super) fn ratio(passed: usize, total: usize) -> f64 {
         passed as f64 / total as f64
     }
 }
+
+/// Leg-damping factors of the sensitivity runs (c_leg × 0.5, × 1, × 1.5; the middle one is the
+/// nominal run, taken from the experiment's own runs).
+pub(super) const DAMPING_FACTORS: [f64; 3] = [0.5, 1.0, 1.5];
+
+/// The metrics of `d` for `concept` with the leg damping scaled by the first and last of
+/// [`DAMPING_FACTORS`], in parallel: `(concept, design) → [×0.5, ×1.5]` (`None`: fell).
+pub(super) fn damping_runs(
+    ctx: &Ctx,
+    id: &str,
+    specs: &[(LegConcept, Design)],
+    opts: &RunOptions,
+) -> Result<Vec<[Option<Metrics>; 2]>> {
+    let err = |e: hexapod_cpg::Error| HarnessError::experiment(id, e);
+    let runs: Vec<(LegConcept, Design, f64)> = specs
+        .iter()
+        .flat_map(|&(c, d)| [(c, d, DAMPING_FACTORS[0]), (c, d, DAMPING_FACTORS[2])])
+        .collect();
+    let out = par_runs(ctx, "hexapod damping sensitivity", &runs, |&(c, d, f)| {
+        let hex = d.hexapod_with(c, |p| p.leg_damping *= f).map_err(err)?;
+        Ok(hex.run(opts).map_err(err)?.metrics)
+    })?;
+    Ok(out.chunks(2).map(|w| [w[0], w[1]]).collect())
+}
+
+/// `a / b / c` of the three damping variants of a metric (`fell` for a fallen run).
+pub(super) fn three(v: [Option<f64>; 3], unit: &str) -> String {
+    let s: Vec<String> = v
+        .iter()
+        .map(|x| x.map_or("fell".to_string(), |x| format!("{x:.3}")))
+        .collect();
+    format!("{} {unit}", s.join(" / "))
+}
+
+/// The damping sensitivity of the grid: per sensitivity cell (concept, stiffness) the metrics
+/// at c_leg × 0.5 / × 1 / × 1.5, at one frequency.
+struct DampingSensitivity {
+    frequency: f64,
+    cells: Vec<(LegConcept, f64, [Option<Metrics>; 3])>,
+}
+
+impl DampingSensitivity {
+    fn get(&self, c: LegConcept, k: f64) -> Option<&[Option<Metrics>; 3]> {
+        self.cells
+            .iter()
+            .find(|x| x.0 == c && x.1 == k)
+            .map(|x| &x.2)
+    }
+    fn stiffnesses(&self) -> Vec<f64> {
+        let mut ks: Vec<f64> = self.cells.iter().map(|x| x.1).collect();
+        ks.sort_by(f64::total_cmp);
+        ks.dedup();
+        ks
+    }
+    /// `metric` at every cell for the three variants.
+    fn values(&self, f: fn(&Metrics) -> f64, unit: &str) -> String {
+        self.cells
+            .iter()
+            .map(|(c, k, m)| {
+                format!(
+                    "concept {} at {k} N/m {}",
+                    c.number(),
+                    three(m.map(|m| m.map(|m| f(&m))), unit)
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+    /// Per variant, how many of the stiffnesses have concept 2's `f` above concept 1's.
+    fn concept_2_higher(&self, f: fn(&Metrics) -> f64) -> String {
+        let ks = self.stiffnesses();
+        let per: Vec<String> = (0..3)
+            .map(|v| {
+                let (mut hi, mut both) = (0, 0);
+                for &k in &ks {
+                    let a = self.get(LegConcept::Slip, k).and_then(|m| m[v]);
+                    let b = self.get(LegConcept::Insect, k).and_then(|m| m[v]);
+                    if let (Some(a), Some(b)) = (a, b) {
+                        both += 1;
+                        hi += usize::from(f(&b) > f(&a));
+                    }
+                }
+                format!("{hi} of {both}")
+            })
+            .collect();
+        per.join(" / ")
+    }
+    /// Per variant, whether the stiffest sensitivity run of `c` has the lower `f`.
+    fn stiffer_lower(&self, c: LegConcept, f: fn(&Metrics) -> f64) -> String {
+        let ks = self.stiffnesses();
+        let (Some(lo), Some(hi)) = (
+            ks.first().and_then(|&k| self.get(c, k)),
+            ks.last().and_then(|&k| self.get(c, k)),
+        ) else {
+            return "no sensitivity runs".to_string();
+        };
+        (0..3)
+            .map(|v| match (lo[v], hi[v]) {
+                (Some(a), Some(b)) => if f(&b) < f(&a) { "yes" } else { "no" }.to_string(),
+                _ => "fell".to_string(),
+            })
+            .collect::<Vec<_>>()
+            .join(" / ")
+    }
+    /// The damping sentence of a cause: the variants, what `f` does and the comparison.
+    fn text(&self, what: &str, f: fn(&Metrics) -> f64, unit: &str, comparison: &str) -> String {
+        format!(
+            "leg damping c_leg × 0.5 / × 1 / × 1.5 at ν = {} Hz: {what} {}; {comparison}",
+            self.frequency,
+            self.values(f, unit)
+        )
+    }
+}
+
+/// Smooth running re-judged with both thresholds (4 mm, 0.03 rad) scaled by `factor`.
+fn smooth_at(m: &Metrics, factor: f64) -> bool {
+    m.height_rms < 0.004 * factor && m.pitch_rms < 0.03 * factor && m.mean_pitch > 0.0
+}
+
+/// What a statement about the leg geometry can say: it is not a parameter of the model.
+pub(super) const GEOMETRY_FIXED: &str = "the leg geometry (segment lengths, lever arms) is fixed by \
+                              hexapod-cpg's leg chains, not a parameter, and was not varied";

@@ -13,7 +13,9 @@ use hexapod_cpg::{Hexapod, JointKind, LegConcept, RunOptions};
 use phs_core::ode::{Direction, EventFunctions, Method, Record, SolverOptions, StopReason, solve};
 
 use super::Experiment;
-use super::ch2_hexapod::{Design, TENDENCY, par_runs, ratio, run_options, slope};
+use super::ch2_hexapod::{
+    DAMPING_FACTORS, Design, GEOMETRY_FIXED, TENDENCY, par_runs, ratio, run_options, slope, three,
+};
 use crate::harness::plot::{Heatmap, Plot, panel};
 use crate::harness::{
     Cause, ChapterPart, Claim, Criterion, Ctx, DataTable, Figure, HarnessError, Result, Snapshot,
@@ -165,9 +167,22 @@ fn rms_about_mean(x: &[f64]) -> f64 {
 }
 
 fn simulate(concept: LegConcept, k: f64, f: f64, opts: &RunOptions) -> Result<Cell> {
+    simulate_damped(concept, k, f, opts, 1.0)
+}
+
+/// [`simulate`] with the leg damping c_leg scaled by `damping`.
+fn simulate_damped(
+    concept: LegConcept,
+    k: f64,
+    f: f64,
+    opts: &RunOptions,
+    damping: f64,
+) -> Result<Cell> {
     let err = |e: hexapod_cpg::Error| HarnessError::experiment(ID, e);
     let d = Design::at(k, f);
-    let hex = d.hexapod(concept).map_err(err)?;
+    let hex = d
+        .hexapod_with(concept, |p| p.leg_damping *= damping)
+        .map_err(err)?;
     let joints = leg_joints(&d, concept).map_err(err)?;
     let x0 = hex.initial_state(0.001).map_err(err)?;
     let n = (opts.duration / SAMPLE_DT).floor() as usize;
@@ -306,6 +321,53 @@ fn internal(ctx: &Ctx) -> Result<ChapterPart> {
             .iter()
             .find(|x| x.concept == c && x.k == k && x.f == f)
     };
+    // damping sensitivity: concept 3 at c_leg × 0.5 and × 1.5 at the first cell where all
+    // three concepts stand (two runs)
+    let fraction =
+        |c: LegConcept, k: f64, f: f64| get(c, k, f).map_or(f64::NAN, |x| x.internal_fraction);
+    let sens_cell = fs
+        .iter()
+        .flat_map(|&f| ks.iter().map(move |&k| (k, f)))
+        .find(|&(k, f)| {
+            [LegConcept::Slip, LegConcept::Insect, LegConcept::Knee]
+                .iter()
+                .all(|&c| fraction(c, k, f).is_finite())
+        });
+    let damping_text = match sens_cell {
+        None => "no cell where all three concepts stand for the damping runs".to_string(),
+        Some((k, f)) => {
+            let factors = [DAMPING_FACTORS[0], DAMPING_FACTORS[2]];
+            let runs = par_runs(ctx, "hexapod concept 3 (damping)", &factors, |&d| {
+                simulate_damped(LegConcept::Knee, k, f, &opts, d)
+            })?;
+            let nominal = get(LegConcept::Knee, k, f);
+            let show =
+                |x: Option<&Cell>, g: fn(&Cell) -> f64| x.filter(|c| c.fell_at.is_none()).map(g);
+            format!(
+                "leg damping c_leg × 0.5 / × 1 / × 1.5 at k_leg = {k} N/m, ν = {f} Hz: concept \
+                 3's internal fraction {}, its largest knee deflection {} (concepts 1 / 2 at \
+                 the nominal damping: {:.3} / {:.3})",
+                three(
+                    [
+                        show(runs.first(), |c| c.internal_fraction),
+                        show(nominal, |c| c.internal_fraction),
+                        show(runs.get(1), |c| c.internal_fraction),
+                    ],
+                    ""
+                ),
+                three(
+                    [
+                        show(runs.first(), |c| c.knee_max),
+                        show(nominal, |c| c.knee_max),
+                        show(runs.get(1), |c| c.knee_max),
+                    ],
+                    "rad"
+                ),
+                fraction(LegConcept::Slip, k, f),
+                fraction(LegConcept::Insect, k, f)
+            )
+        }
+    };
     let mut part = ChapterPart::new();
     part.note = format!(
         "Internal fraction = share of the passive leg-joint motion (each joint's power spectrum \
@@ -379,7 +441,7 @@ fn internal(ctx: &Ctx) -> Result<ChapterPart> {
             "docs/models/hexapod.md#concept-3",
             format!(
                 "internal fractions over the map: concept 3 {l3:.3}–{h3:.3}, concept 1 \
-                 {l1:.3}–{h1:.3}, concept 2 {l2:.3}–{h2:.3}; the geometry was not varied"
+                 {l1:.3}–{h1:.3}, concept 2 {l2:.3}–{h2:.3}; {damping_text}; {GEOMETRY_FIXED}"
             ),
         ))
         .note(format!(
@@ -440,7 +502,7 @@ fn internal(ctx: &Ctx) -> Result<ChapterPart> {
             "docs/models/hexapod.md#concept-3",
             format!(
                 "fall shares at ν = {COMPARE_F} Hz: concepts 1 / 2 / 3 {s1:.2} / {s2:.2} / \
-                 {s3:.2}; the geometry was not varied"
+                 {s3:.2}; {damping_text}; {GEOMETRY_FIXED}"
             ),
         ))
         .note(format!(

@@ -13,8 +13,8 @@ use hexapod_cpg::{LegConcept, Metrics, RunOptions, RunOutcome};
 
 use super::Experiment;
 use super::ch2_hexapod::{
-    ABOVE_2, DOC_ENERGY, DOC_GAIT, DOC_LEGS, Design, TENDENCY, par_runs, printed_precision, ratio,
-    run_options,
+    ABOVE_2, DOC_ENERGY, DOC_GAIT, DOC_LEGS, Design, GEOMETRY_FIXED, TENDENCY, par_runs,
+    printed_precision, ratio, run_options,
 };
 use crate::harness::plot::{Plot, panel};
 use crate::harness::{
@@ -561,7 +561,12 @@ fn claims(
             "our leg geometries, with the same damping c_leg = 5 N·s/m per damper (concept 2 \
              has more dampers): the report gives neither",
             DOC_LEGS,
-            "measured at two gaits only; the damping and geometry were not varied",
+            format!(
+                "measured at the two chosen gaits; the leg damping was varied (c_leg × 0.5, × \
+                 1.5) at the nominal gait, where the cause of \
+                 ch2.hexapod_fig_2_19_2_22.concept_2_more_energy_per_stance gives its effect, not \
+                 at the chosen gaits; {GEOMETRY_FIXED}"
+            ),
         ))
         .note(listing),
     );
