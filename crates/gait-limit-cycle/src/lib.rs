@@ -4,6 +4,7 @@
 mod analysis;
 pub mod compliant;
 mod error;
+mod floquet;
 mod flow;
 mod hybrid;
 mod lienard_check;
@@ -15,11 +16,13 @@ mod walkers;
 
 pub use analysis::{
     BasinCell, BasinCriterion, BasinGrid, Bifurcation, BifurcationKind, Branch, BranchPoint,
-    ContinuationOptions, DiagramColumn, MAX_BASIN_CELLS, MAX_CONTINUATION_POINTS, StepDown,
-    StepDownTrial, basin_cell, basin_of_attraction, bifurcation_diagram, continue_branch,
-    largest_disturbance, step_down_robustness, step_down_trial,
+    ContinuationOptions, DiagramColumn, MAX_BASIN_CELLS, MAX_CONTINUATION_POINTS, RadialBasin,
+    RadialBasinOptions, StepDown, StepDownTrial, basin_cell, basin_of_attraction,
+    bifurcation_diagram, continue_branch, largest_disturbance, radial_basin, step_down_robustness,
+    step_down_trial,
 };
 pub use error::{Error, Result};
+pub use floquet::{FloquetMode, FloquetModes, SectionCoordinate};
 pub use flow::{AsOde, Autonomous, central_difference_jacobian};
 pub use hybrid::{
     FailureMode, GuardAction, HybridSystem, MAX_TRAJECTORY_SAMPLES, Samples, Stride, StrideOptions,
@@ -32,6 +35,9 @@ pub use lienard_check::{
 pub use limit_cycle::{
     CycleOptions, LimitCycle, MAX_CYCLE_SAMPLES, Section, cycle_extremes, find_limit_cycle,
 };
+/// The nalgebra this crate's API uses (its matrices and vectors), so that a dependent crate
+/// needs no version-matched nalgebra of its own: `use gait_limit_cycle::nalgebra::DVector;`.
+pub use nalgebra;
 pub use oscillators::{
     DualFn, Lienard, OscillatorParams, Rayleigh, VanDerPol, rayleigh_to_van_der_pol_residual,
 };
@@ -39,9 +45,6 @@ pub use passivity::{
     Adaptation, CriticalGain, CrossingKind, KYP_TOL, LurieOscillator, MAX_LTI_ENTRY, PassiveLti,
 };
 pub use phs_core::ode::Direction;
-/// The nalgebra this crate's API uses (its matrices and vectors), so that a dependent crate
-/// needs no version-matched nalgebra of its own: `use gait_limit_cycle::nalgebra::DVector;`.
-pub use nalgebra;
 pub use poincare::{
     FD_STEP, FixedPoint, FixedPointOptions, Iterated, JacobianMethod, MapOutcome, Periodicity,
     PoincareMap, SectionChart, StrideMap, detect_period, find_fixed_point, sorted_eigenvalues,

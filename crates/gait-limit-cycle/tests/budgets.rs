@@ -14,8 +14,8 @@ use gait_limit_cycle::compliant::{
     seed_from_rigid, walk,
 };
 use gait_limit_cycle::{
-    BasinCriterion, BasinGrid, CompassWalker, CycleOptions, Direction, Error, FixedPointOptions,
-    Autonomous, Section, StrideMap, StrideOptions, VanDerPol, basin_of_attraction,
+    Autonomous, BasinCriterion, BasinGrid, CompassWalker, CycleOptions, Direction, Error,
+    FixedPointOptions, Section, StrideMap, StrideOptions, VanDerPol, basin_of_attraction,
     cycle_extremes, find_fixed_point, find_limit_cycle, largest_disturbance, simulate_stride,
     stride_trajectory,
 };
