@@ -166,17 +166,47 @@ proptest! {
     }
 }
 
-/// Map noise of a stride at rtol = atol = 1e-12 (measured ≈ 1e-9 on the section coordinates).
-const MAP_NOISE: f64 = 1e-9;
-/// Central-difference error of an entry: round-off `MAP_NOISE/h_j` (×10 for margin) plus
-/// truncation `O(h²)`, bounded by 1e-3 of the column's largest entry at the documented steps
-/// (`SectionCoords::fd_steps`).
+/// Map noise of a stride at rtol = atol = 1e-12: jumps of up to 2.5e-8 in a section
+/// coordinate between neighbouring starts (measured at γ = 0.009: the backward difference of
+/// ∂θ̇⁺/∂z₂ at h = 1e-5 is 0.0109 where h = 1e-4 and 1e-3 give 0.00840 on both sides).
+const MAP_NOISE: f64 = 2.5e-8;
+/// The finite-difference steps of this check: 10 × `SectionCoords::fd_steps`, so that the
+/// noise term `MAP_NOISE/h` stays below the entries (truncation O(h²) is still ≤ 1e-3 of them).
+const FD_STEP_FACTOR: f64 = 10.0;
+/// Central-difference error of an entry: noise `2 MAP_NOISE/(2h_j)` (×2 for margin) plus
+/// truncation `O(h²)`, bounded by 1e-3 of the column's largest entry.
 const FD_TRUNCATION_REL: f64 = 1e-3;
+
+/// Central differences of `map` at `z` with steps `steps`.
+fn central_differences<M: gait_limit_cycle::PoincareMap + ?Sized>(
+    map: &M,
+    z: &[f64],
+    steps: &[f64],
+) -> DMatrix<f64> {
+    let image = |v: &[f64]| match map.apply(v, false).unwrap() {
+        gait_limit_cycle::MapOutcome::Step { z, .. } => z,
+        other => panic!("perturbed stride failed: {other:?}"),
+    };
+    let n = z.len();
+    let mut jac = DMatrix::zeros(n, n);
+    let mut zp = z.to_vec();
+    for j in 0..n {
+        zp[j] = z[j] + steps[j];
+        let a = image(&zp);
+        zp[j] = z[j] - steps[j];
+        let b = image(&zp);
+        zp[j] = z[j];
+        for i in 0..n {
+            jac[(i, j)] = (a[i] - b[i]) / (2.0 * steps[j]);
+        }
+    }
+    jac
+}
 
 fn compare_with_fd(js: &DMatrix<f64>, jf: &DMatrix<f64>, steps: &[f64]) {
     for j in 0..js.ncols() {
         let scale = jf.column(j).amax();
-        let tol = 10.0 * MAP_NOISE / steps[j] + FD_TRUNCATION_REL * scale;
+        let tol = 2.0 * MAP_NOISE / steps[j] + FD_TRUNCATION_REL * scale;
         for i in 0..js.nrows() {
             assert!(
                 (js[(i, j)] - jf[(i, j)]).abs() <= tol,
@@ -210,7 +240,11 @@ fn stride_map_jacobian_by_sensitivities_matches_finite_differences() {
     let o = CompliantOptions::new(1e-12, 1e-12, Method::Radau5).unwrap();
     let c = find_cycle(&w, &seed_from_rigid(&w, &rigid), 10, 1e-9, &o).unwrap();
     let z = c.fixed_point.z.clone();
-    let steps = SectionCoords { walker: &w }.fd_steps();
+    let steps: Vec<f64> = SectionCoords { walker: &w }
+        .fd_steps()
+        .iter()
+        .map(|h| FD_STEP_FACTOR * h)
+        .collect();
     let full = CompliantMap::full(&w, o.clone());
     let MapOutcome::Step {
         jacobian: Some(js), ..
@@ -218,7 +252,7 @@ fn stride_map_jacobian_by_sensitivities_matches_finite_differences() {
     else {
         panic!("stride failed")
     };
-    let jf = full.jacobian_fd(&z, 1.0).unwrap();
+    let jf = central_differences(&full, &z, &steps);
     compare_with_fd(&js, &jf, &steps);
     let reduced = CompliantMap::reduced(&w, o, z.clone());
     let MapOutcome::Step {
@@ -235,7 +269,7 @@ fn stride_map_jacobian_by_sensitivities_matches_finite_differences() {
     }
     compare_with_fd(
         &jr,
-        &reduced.jacobian_fd(&z[..2], 1.0).unwrap(),
+        &central_differences(&reduced, &z[..2], &steps[..2]),
         &steps[..2],
     );
 }
