@@ -479,7 +479,7 @@ impl Multibody {
     /// added (pass [`Multibody::passive_torques`] in `tau`).
     ///
     /// Allocates the result and a workspace; [`Multibody::accelerations_with`] does not (the
-    /// algorithm's own buffers are per-thread scratch).
+    /// articulated-body scratch is part of the caller's [`DynamicsWorkspace`]).
     ///
     /// # Errors
     /// [`Error::Dimension`] for inputs of the wrong length.
