@@ -93,8 +93,11 @@ const PRINTED_POWER_TOL_W_PER_KG: f64 = 0.011;
 /// §1.1's 180° phase shift of the other leg, tested on the trunk: the two halves of the stride
 /// alike means at least this share of the power of the trunk's vertical oscillation in the even
 /// harmonics of the stride frequency (a shift of exactly half a stride cancels the odd ones;
-/// stride-to-stride variation and marker noise leave some). Nine tenths: our threshold.
-const EVEN_HARMONIC_SHARE: f64 = 0.9;
+/// stride-to-stride variation and marker noise leave some). The rule is the majority: even
+/// harmonics carry more than half the power, the boundary between a trunk driven once per stride
+/// (one leg, odd harmonics) and twice per stride (two legs half a stride apart, even ones). It
+/// is the one threshold that needs no reference to the data.
+const EVEN_HARMONIC_SHARE: f64 = 0.5;
 /// "Approximately linear": the line explains at least 90 % of the moment's variance.
 const LINEAR_R2: f64 = 0.9;
 /// A linear spring "reproduces" an absorption if its stored energy is within 25 % of it.
@@ -644,7 +647,7 @@ fn gait_events(ctx: &Ctx) -> Result<ChapterPart> {
                 format!(
                     "share of the power of the trunk's vertical oscillation (A.1 base-of-rib-cage \
                      marker, frames {s_hs}–{s_next}, linear drift removed) in the even harmonics \
-                     of the stride frequency; holds if at least {EVEN_HARMONIC_SHARE}"
+                     of the stride frequency; holds if they carry the majority (at least {EVEN_HARMONIC_SHARE})"
                 ),
                 rib,
                 EVEN_HARMONIC_SHARE,
