@@ -371,7 +371,7 @@ pub enum Error {
     },
     /// Series that must have one value per sample have different lengths.
     #[error("`{name}` has {got} samples, expected {expected}")]
-    LengthMismatch {
+    DimensionMismatch {
         /// Name of the offending series.
         name: &'static str,
         /// Expected number of samples.

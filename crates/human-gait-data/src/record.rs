@@ -98,7 +98,7 @@ pub enum Joint {
 
 fn check_series(name: &'static str, v: &[f64], n: usize) -> Result<()> {
     if v.len() != n {
-        return Err(Error::LengthMismatch {
+        return Err(Error::DimensionMismatch {
             name,
             expected: n,
             got: v.len(),
@@ -193,7 +193,7 @@ impl GaitRecord {
     ///
     /// # Errors
     /// [`Error::NonPositive`] for the mass, [`Error::TooFewSamples`] (< 2 samples),
-    /// [`Error::NotIncreasing`] for the time axis, [`Error::LengthMismatch`] /
+    /// [`Error::NotIncreasing`] for the time axis, [`Error::DimensionMismatch`] /
     /// [`Error::NonFinite`] for the series (and for a stride time that overflows),
     /// [`Error::EventOutOfOrder`] if the heel strikes are not inside the record in order or
     /// toe-off/push-off lie outside the stride.
@@ -262,7 +262,7 @@ impl GaitRecord {
     /// Attaches the vertical ground reaction force (N/kg, upward +).
     ///
     /// # Errors
-    /// [`Error::LengthMismatch`] or [`Error::NonFinite`].
+    /// [`Error::DimensionMismatch`] or [`Error::NonFinite`].
     pub fn with_vertical_grf(mut self, grf_n_per_kg: Vec<f64>) -> Result<Self> {
         check_series("vertical GRF", &grf_n_per_kg, self.time_s.len())?;
         self.vertical_grf_n_per_kg = Some(grf_n_per_kg);
@@ -421,7 +421,7 @@ impl CycleRecord {
     /// # Errors
     /// [`Error::NonPositive`] (stride time, mass), [`Error::NotIncreasing`] /
     /// [`Error::OutOfRange`] for the % axis (must start at 0 and stay within [0, 100]),
-    /// [`Error::LengthMismatch`] / [`Error::NonFinite`] for the series,
+    /// [`Error::DimensionMismatch`] / [`Error::NonFinite`] for the series,
     /// [`Error::OutOfRange`] for event percentages outside [0, 100].
     ///
     /// # Examples
@@ -629,7 +629,7 @@ pub fn joint_power(moment_n_m_per_kg: &[f64], angular_velocity_rad_s: &[f64]) ->
 /// (central inside, one-sided at the ends).
 ///
 /// # Errors
-/// [`Error::TooFewSamples`] (< 3 samples), [`Error::NotIncreasing`], [`Error::LengthMismatch`],
+/// [`Error::TooFewSamples`] (< 3 samples), [`Error::NotIncreasing`], [`Error::DimensionMismatch`],
 /// [`Error::NonFinite`] for non-finite samples or a derivative that overflows (spacings near
 /// the subnormal range or values near `f64::MAX`).
 ///

@@ -382,7 +382,7 @@ fn in_window(p: f64, w: Window) -> bool {
 /// with the trapezoid rule over the same intervals.
 ///
 /// # Errors
-/// [`Error::MissingQuantity`] without powers; [`Error::LengthMismatch`] if `fitted` (public
+/// [`Error::MissingQuantity`] without powers; [`Error::DimensionMismatch`] if `fitted` (public
 /// fields) has not one stiffness per element; [`Error::NonFinite`] /
 /// [`Error::NonPositive`] for a stiffness that is not finite and ≥ 0, a non-finite window,
 /// or a ledger energy that overflows; the errors of [`SpringElement::new`] for an invalid
@@ -393,7 +393,7 @@ pub fn storage_ledger(
     windows: &PhaseWindows,
 ) -> Result<StorageLedger> {
     if fitted.stiffness.len() != fitted.elements.len() {
-        return Err(Error::LengthMismatch {
+        return Err(Error::DimensionMismatch {
             name: "storage stiffness",
             expected: fitted.elements.len(),
             got: fitted.stiffness.len(),

@@ -141,9 +141,9 @@ pub enum Error {
         /// The entry point.
         by: &'static str,
     },
-    /// A linear system in the solver is singular.
+    /// A linear system (a Newton iteration matrix) is singular.
     #[error("singular iteration matrix at t = {t}")]
-    SingularMatrix {
+    Singular {
         /// Time at which it happened (s).
         t: f64,
     },

@@ -179,7 +179,7 @@ proptest! {
             }
             Err(e) => prop_assert!(
                 matches!(e, Error::NoConvergence { .. } | Error::NonFiniteState { .. }
-                    | Error::SingularMatrix { .. } | Error::NonPositive { .. }),
+                    | Error::Singular { .. } | Error::NonPositive { .. }),
                 "unexpected error {e:?}"
             ),
         }

@@ -104,7 +104,7 @@ impl PointContact {
     /// The contact's wrench about the origin Ao, `(p ∧ f; f)` (6.4).
     ///
     /// # Errors
-    /// [`Error::Overflow`] if `p ∧ f` overflows.
+    /// [`Error::NonFiniteDerived`] if `p ∧ f` overflows.
     ///
     /// # Examples
     /// ```
@@ -121,7 +121,7 @@ impl PointContact {
 /// The net wrench `Σ (p_i ∧ f_i; f_i)` of point contacts, about Ao, in A (6.6).
 ///
 /// # Errors
-/// [`Error::Empty`] for no contacts, [`Error::Overflow`] on overflow.
+/// [`Error::Empty`] for no contacts, [`Error::NonFiniteDerived`] on overflow.
 ///
 /// # Examples
 /// ```
@@ -159,7 +159,7 @@ pub fn net_wrench(contacts: &[PointContact]) -> Result<Wrench> {
 ///
 /// # Errors
 /// [`Error::Empty`] for no contacts; [`Error::NormalForceBelowThreshold`] when the total normal
-/// force is below the threshold of `opts`; [`Error::Overflow`].
+/// force is below the threshold of `opts`; [`Error::NonFiniteDerived`].
 ///
 /// # Examples
 /// ```
@@ -292,7 +292,7 @@ impl SupportPolygon {
     ///
     /// # Errors
     /// [`Error::Empty`] for no points, [`Error::NonFinite`] for a non-finite point or tolerance,
-    /// [`Error::Negative`] for a negative tolerance, [`Error::Overflow`].
+    /// [`Error::Negative`] for a negative tolerance, [`Error::NonFiniteDerived`].
     ///
     /// # Examples
     /// ```
@@ -323,8 +323,9 @@ impl SupportPolygon {
             let d = p - plane.point();
             let uv = [d.dot(&basis.0), d.dot(&basis.1)];
             if !(uv[0].is_finite() && uv[1].is_finite()) {
-                return Err(Error::Overflow {
+                return Err(Error::NonFiniteDerived {
                     name: "support point",
+                    value: f64::NAN,
                 });
             }
             pts.push(uv);

@@ -272,7 +272,7 @@ pub struct LeastSquares {
 /// exact from the geometry of the screws alone.
 ///
 /// # Errors
-/// [`Error::ZeroWrench`] for `w = 0`; [`Error::Overflow`] for non-finite entries.
+/// [`Error::ZeroWrench`] for `w = 0`; [`Error::NonFiniteDerived`] for non-finite entries.
 ///
 /// # Examples
 /// ```
@@ -288,8 +288,9 @@ pub fn decompose_onto(w: &Wrench, u1: &Wrench, u2: &Wrench) -> Result<LeastSquar
     let b = w.to_angular_first();
     let a = SMatrix::<f64, 6, 2>::from_columns(&[u1.to_angular_first(), u2.to_angular_first()]);
     if b.iter().chain(a.iter()).any(|x| !x.is_finite()) {
-        return Err(Error::Overflow {
+        return Err(Error::NonFiniteDerived {
             name: "decomposition input",
+            value: f64::NAN,
         });
     }
     let bn = b.norm();
@@ -307,8 +308,9 @@ pub fn decompose_onto(w: &Wrench, u1: &Wrench, u2: &Wrench) -> Result<LeastSquar
     let r: Vector6<f64> = b - a * x;
     let relative_residual = r.norm() / bn;
     if !relative_residual.is_finite() || !x.iter().all(|v| v.is_finite()) {
-        return Err(Error::Overflow {
+        return Err(Error::NonFiniteDerived {
             name: "decomposition",
+            value: f64::NAN,
         });
     }
     Ok(LeastSquares {
@@ -479,8 +481,9 @@ pub fn dec2_moment_into_moments(
     let mn = moment.moment().norm();
     let fnorm = moment.force().norm();
     if !(mn.is_finite() && fnorm.is_finite()) {
-        return Err(Error::Overflow {
+        return Err(Error::NonFiniteDerived {
             name: "wrench norm",
+            value: f64::NAN,
         });
     }
     if fnorm == 0.0 && mn == 0.0 {

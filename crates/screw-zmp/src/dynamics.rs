@@ -134,7 +134,7 @@ impl CentroidalMotion {
     /// `W_gi = (c ∧ m (g − a_C) − ḣ_C ; m (g − a_C))`.
     ///
     /// # Errors
-    /// [`Error::Overflow`] on overflow.
+    /// [`Error::NonFiniteDerived`] on overflow.
     ///
     /// # Examples
     /// ```
@@ -156,7 +156,7 @@ impl CentroidalMotion {
     /// disturbance `W_dist` about Ao in A (`Wrench::zero()` for none).
     ///
     /// # Errors
-    /// [`Error::NonFinite`] for a non-finite disturbance, [`Error::Overflow`] on overflow.
+    /// [`Error::NonFinite`] for a non-finite disturbance, [`Error::NonFiniteDerived`] on overflow.
     ///
     /// # Examples
     /// ```

@@ -59,11 +59,14 @@ pub enum Error {
         /// |m| (N·m).
         moment_norm: f64,
     },
-    /// A computation overflowed to a non-finite value although all inputs were finite.
-    #[error("`{name}` overflowed to a non-finite value")]
-    Overflow {
-        /// Name of the quantity that overflowed.
+    /// A derived quantity was not finite although all inputs were finite: their combination
+    /// overflowed (the same meaning as in every crate of the workspace).
+    #[error("derived quantity `{name}` is not finite ({value})")]
+    NonFiniteDerived {
+        /// Name of the derived quantity.
         name: &'static str,
+        /// Its value (NaN where the check covers several components).
+        value: f64,
     },
     /// The wrench axis is parallel to the ground plane (Remark 6.5.1): the axis meets the plane
     /// nowhere, there is no normal force and the ZMP does not exist.
@@ -131,10 +134,9 @@ pub(crate) fn check_f64(name: &'static str, x: f64) -> Result<()> {
 
 /// Checks that an overflow-prone result is finite.
 pub(crate) fn check_overflow_vec(name: &'static str, v: &nalgebra::Vector3<f64>) -> Result<()> {
-    if v.iter().all(|x| x.is_finite()) {
-        Ok(())
-    } else {
-        Err(Error::Overflow { name })
+    match v.iter().find(|x| !x.is_finite()) {
+        None => Ok(()),
+        Some(&value) => Err(Error::NonFiniteDerived { name, value }),
     }
 }
 
@@ -143,6 +145,6 @@ pub(crate) fn check_overflow(name: &'static str, x: f64) -> Result<()> {
     if x.is_finite() {
         Ok(())
     } else {
-        Err(Error::Overflow { name })
+        Err(Error::NonFiniteDerived { name, value: x })
     }
 }

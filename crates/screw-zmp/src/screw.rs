@@ -234,7 +234,7 @@ impl Screw {
     /// The unit-intensity wrench on this screw (6.2) (v = 1, or v* = 1 for infinite pitch).
     ///
     /// # Errors
-    /// [`Error::Overflow`] if `r ∧ ω + λ ω` overflows.
+    /// [`Error::NonFiniteDerived`] if `r ∧ ω + λ ω` overflows.
     ///
     /// # Examples
     /// ```
@@ -259,7 +259,7 @@ impl Wrench {
     /// ```
     ///
     /// # Errors
-    /// [`Error::NonFinite`] for a non-finite intensity, [`Error::Overflow`] on overflow.
+    /// [`Error::NonFinite`] for a non-finite intensity, [`Error::NonFiniteDerived`] on overflow.
     ///
     /// # Examples
     /// ```
@@ -337,7 +337,7 @@ impl Wrench {
     ///
     /// # Errors
     /// [`Error::ZeroWrench`] for W = 0; [`Error::NonFinite`] for non-finite components;
-    /// [`Error::Overflow`] when f is so small that λ or r₀ overflow.
+    /// [`Error::NonFiniteDerived`] when f is so small that λ or r₀ overflow.
     ///
     /// # Examples
     /// ```
@@ -487,7 +487,7 @@ impl WrenchOnScrew {
     /// [`Wrench::screw_form`] up to rounding.
     ///
     /// # Errors
-    /// [`Error::Overflow`] on overflow.
+    /// [`Error::NonFiniteDerived`] on overflow.
     ///
     /// # Examples
     /// ```

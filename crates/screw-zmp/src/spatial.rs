@@ -231,7 +231,7 @@ impl Wrench {
     /// `W = (p ∧ f; f)`.
     ///
     /// # Errors
-    /// [`Error::NonFinite`] for non-finite input, [`Error::Overflow`] if `p ∧ f` overflows.
+    /// [`Error::NonFinite`] for non-finite input, [`Error::NonFiniteDerived`] if `p ∧ f` overflows.
     ///
     /// # Examples
     /// ```
@@ -299,7 +299,7 @@ impl Wrench {
     /// The wrench multiplied by a scalar (an intensity).
     ///
     /// # Errors
-    /// [`Error::NonFinite`] for a non-finite factor, [`Error::Overflow`] on overflow.
+    /// [`Error::NonFinite`] for a non-finite factor, [`Error::NonFiniteDerived`] on overflow.
     ///
     /// # Examples
     /// ```
@@ -324,7 +324,7 @@ impl Wrench {
     /// ```
     ///
     /// # Errors
-    /// [`Error::NonFinite`] for a non-finite point, [`Error::Overflow`] if the moment overflows.
+    /// [`Error::NonFinite`] for a non-finite point, [`Error::NonFiniteDerived`] if the moment overflows.
     ///
     /// # Examples
     /// ```
@@ -353,7 +353,7 @@ impl Wrench {
     /// ```
     ///
     /// # Errors
-    /// [`Error::NonFinite`] for a non-finite pose, [`Error::Overflow`] on overflow.
+    /// [`Error::NonFinite`] for a non-finite pose, [`Error::NonFiniteDerived`] on overflow.
     ///
     /// # Examples
     /// ```
@@ -541,7 +541,7 @@ impl Twist {
     /// ```
     ///
     /// # Errors
-    /// [`Error::NonFinite`] for a non-finite pose, [`Error::Overflow`] on overflow.
+    /// [`Error::NonFinite`] for a non-finite pose, [`Error::NonFiniteDerived`] on overflow.
     ///
     /// # Examples
     /// ```

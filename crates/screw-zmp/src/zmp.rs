@@ -231,7 +231,7 @@ impl GroundPlane {
     /// The plane after the rigid motion `X_BA` (given in A, returned in B): Q ↦ X·Q, n ↦ R·n.
     ///
     /// # Errors
-    /// [`Error::NonFinite`] for a non-finite pose, [`Error::Overflow`] on overflow.
+    /// [`Error::NonFinite`] for a non-finite pose, [`Error::NonFiniteDerived`] on overflow.
     ///
     /// # Examples
     /// ```
@@ -362,7 +362,7 @@ fn checked_normal_force(w: &Wrench, n: &Vector3<f64>, opts: &ZmpOptions) -> Resu
 /// # Errors
 /// [`Error::AxisParallelToPlane`] when f_z ≈ 0 (|f_z| ≤ [`GEOMETRIC_TOLERANCE`] |f|),
 /// [`Error::NormalForceBelowThreshold`] when f_z < the threshold, [`Error::PureMoment`] /
-/// [`Error::ZeroWrench`] when f = 0, [`Error::NonFinite`], [`Error::Overflow`].
+/// [`Error::ZeroWrench`] when f = 0, [`Error::NonFinite`], [`Error::NonFiniteDerived`].
 ///
 /// # Examples
 /// ```
@@ -495,7 +495,7 @@ impl ZmpConstruction {
     /// # Errors
     /// The normal-force errors of [`zmp_on_plane`] (Remark 6.5.1: axis parallel to the plane,
     /// normal force below the threshold, pure moment); [`Error::Decomposition`] if the Theorem 2
-    /// step fails its own checks (only for extreme inputs, e.g. P at 10¹² m); [`Error::Overflow`].
+    /// step fails its own checks (only for extreme inputs, e.g. P at 10¹² m); [`Error::NonFiniteDerived`].
     ///
     /// # Examples
     /// ```

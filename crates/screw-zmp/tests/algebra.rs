@@ -194,7 +194,7 @@ fn non_finite_input_is_a_typed_error() {
     let big = Wrench::new(Vector3::zeros(), Vector3::new(1e300, 0.0, 0.0)).unwrap();
     assert!(matches!(
         big.shifted_to(&Point3::new(0.0, 1e300, 0.0)),
-        Err(Error::Overflow { .. })
+        Err(Error::NonFiniteDerived { .. })
     ));
 }
 

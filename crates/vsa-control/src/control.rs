@@ -245,7 +245,7 @@ impl KernelSplit {
     /// # Errors
     /// [`Error::NoKernel`] unless `1 ≤ dim ker A < n` (Lemma 5.1.4; also for an empty `A`:
     /// no degree of freedom, or no spring); [`Error::NonFinite`] for a non-finite `A`;
-    /// [`Error::NotConverged`] if a (bounded) decomposition fails.
+    /// [`Error::NoConvergence`] if a (bounded) decomposition fails.
     pub fn new(a: &DMatrix<f64>) -> Result<Self> {
         let n = a.ncols();
         if let Some(&x) = a.iter().find(|x| !x.is_finite()) {
@@ -278,7 +278,7 @@ impl KernelSplit {
         let svd = decomposed
             .try_svd(false, true, f64::EPSILON, SPLIT_MAX_ITERATIONS)
             .filter(|s| s.singular_values.iter().all(|x| x.is_finite()))
-            .ok_or(Error::NotConverged {
+            .ok_or(Error::NoConvergence {
                 what: "SVD of A (ker A ⊕ D)",
                 t: f64::NAN,
                 residual: f64::NAN,
@@ -296,7 +296,7 @@ impl KernelSplit {
             projector -= d * d.transpose();
         }
         let eig = nalgebra::SymmetricEigen::try_new(projector, f64::EPSILON, SPLIT_MAX_ITERATIONS)
-            .ok_or(Error::NotConverged {
+            .ok_or(Error::NoConvergence {
                 what: "eigen-decomposition of the projector onto ker A",
                 t: f64::NAN,
                 residual: f64::NAN,
@@ -360,10 +360,8 @@ impl KernelSplit {
 /// # Errors
 /// [`Error::NonFinite`] for a non-finite `b`, `V` or `g⁻¹`; [`Error::OutsideDomain`] if
 /// `V g⁻¹ Vᵀ` vanishes (or is negative: `g⁻¹` not positive definite, or NaN after an
-/// overflow); [`Error::NonFiniteDerived`] if the result overflows.
-///
-/// # Panics
-/// If `inverse_metric` is not `n × n` for `n = v.len()` (a programmer error).
+/// overflow); [`Error::NonFiniteDerived`] if the result overflows;
+/// [`Error::DimensionMismatch`] if `inverse_metric` is not `n × n` for `n = v.len()`.
 ///
 /// # Examples
 /// ```
@@ -372,17 +370,24 @@ impl KernelSplit {
 /// let x = vsa_control::weighted_pinv(&v, &DMatrix::identity(2, 2), 2.0).unwrap();
 /// approx::assert_relative_eq!(x[0], 1.0, epsilon = 1e-15);
 /// ```
-#[track_caller]
 pub fn weighted_pinv(
     v: &DVector<f64>,
     inverse_metric: &DMatrix<f64>,
     b: f64,
 ) -> Result<DVector<f64>> {
-    assert_eq!(
-        inverse_metric.shape(),
-        (v.len(), v.len()),
-        "metric has the wrong dimension"
-    );
+    let n = v.len();
+    for (name, got) in [
+        ("inverse_metric rows", inverse_metric.nrows()),
+        ("inverse_metric columns", inverse_metric.ncols()),
+    ] {
+        if got != n {
+            return Err(Error::DimensionMismatch {
+                name,
+                expected: n,
+                got,
+            });
+        }
+    }
     ensure_finite("b", b)?;
     for &x in v.iter().chain(inverse_metric.iter()) {
         ensure_finite("V or g⁻¹", x)?;

@@ -112,15 +112,16 @@ impl Drive {
     ///
     /// # Errors
     /// [`Error::NonPositive`], [`Error::Negative`], [`Error::NonFinite`];
-    /// [`Error::EmptyRange`] for η > 1; [`Winding::validate`] errors.
+    /// [`Error::OutOfRange`] for η > 1; [`Winding::validate`] errors.
     pub fn validate(&self) -> Result<()> {
         ensure_positive("ratio", self.ratio)?;
         ensure_positive("efficiency", self.efficiency)?;
         if self.efficiency > 1.0 {
-            return Err(Error::EmptyRange {
+            return Err(Error::OutOfRange {
                 name: "efficiency",
-                lo: self.efficiency,
-                hi: 1.0,
+                value: self.efficiency,
+                min: 0.0,
+                max: 1.0,
             });
         }
         ensure_non_negative("viscous", self.viscous)?;

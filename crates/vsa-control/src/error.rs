@@ -77,9 +77,9 @@ pub enum Error {
         /// What failed there.
         source: Box<Error>,
     },
-    /// A Newton iteration did not converge.
+    /// A Newton iteration reached its iteration budget without converging.
     #[error("`{what}` did not converge at t = {t} s (residual {residual:e})")]
-    NotConverged {
+    NoConvergence {
         /// What was being solved.
         what: &'static str,
         /// Time (s).
@@ -87,15 +87,37 @@ pub enum Error {
         /// Final residual norm.
         residual: f64,
     },
-    /// A range whose bounds are inverted or empty.
-    #[error("range `{name}` is empty: [{lo}, {hi}]")]
-    EmptyRange {
+    /// A range or grid that is empty or inverted (`min ≥ max`, or no admissible point in it).
+    #[error("range `{name}` is empty or inverted: [{min}, {max}]")]
+    InvalidRange {
         /// Name of the range.
         name: &'static str,
-        /// Lower bound.
-        lo: f64,
-        /// Upper bound.
-        hi: f64,
+        /// Lower end.
+        min: f64,
+        /// Upper end.
+        max: f64,
+    },
+    /// A value outside its admissible closed interval `[min, max]` (e.g. an efficiency above 1).
+    #[error("`{name}` = {value} outside [{min}, {max}]")]
+    OutOfRange {
+        /// Name of the value.
+        name: &'static str,
+        /// The value.
+        value: f64,
+        /// Lower end (inclusive).
+        min: f64,
+        /// Upper end (inclusive).
+        max: f64,
+    },
+    /// A vector passed by the caller has the wrong length.
+    #[error("dimension mismatch for `{name}`: expected {expected}, got {got}")]
+    DimensionMismatch {
+        /// Name of the offending quantity.
+        name: &'static str,
+        /// Expected length.
+        expected: usize,
+        /// Actual length.
+        got: usize,
     },
     /// A derived quantity (a control rate, a motor state, an energy) was not finite: the
     /// inputs are finite but their combination overflows.

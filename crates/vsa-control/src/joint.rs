@@ -239,16 +239,16 @@ impl Disturbance {
     /// A pulse of `force` (N) on `[t_on, t_off)`.
     ///
     /// # Errors
-    /// [`Error::NonFinite`]; [`Error::EmptyRange`] unless `t_on < t_off`.
+    /// [`Error::NonFinite`]; [`Error::InvalidRange`] unless `t_on < t_off`.
     pub fn new(force: f64, t_on: f64, t_off: f64) -> Result<Self> {
         ensure_finite("disturbance_force", force)?;
         ensure_finite("t_on", t_on)?;
         ensure_finite("t_off", t_off)?;
         if t_on >= t_off {
-            return Err(Error::EmptyRange {
+            return Err(Error::InvalidRange {
                 name: "disturbance",
-                lo: t_on,
-                hi: t_off,
+                min: t_on,
+                max: t_off,
             });
         }
         Ok(Self { force, t_on, t_off })
@@ -323,13 +323,16 @@ impl Stroke {
     /// Bounds `lo ≤ q ≤ hi` (each `lo_i < hi_i`; infinite ends allowed).
     ///
     /// # Errors
-    /// [`Error::NonFinite`] for NaN, [`Error::EmptyRange`] unless `lo_i < hi_i`.
-    ///
-    /// # Panics
-    /// If `lo` and `hi` differ in length.
-    #[track_caller]
+    /// [`Error::DimensionMismatch`] if `lo` and `hi` differ in length; [`Error::NonFinite`] for
+    /// NaN, [`Error::InvalidRange`] unless `lo_i < hi_i`.
     pub fn new(lo: &[f64], hi: &[f64]) -> Result<Self> {
-        assert_eq!(lo.len(), hi.len(), "stroke bounds of different length");
+        if lo.len() != hi.len() {
+            return Err(Error::DimensionMismatch {
+                name: "stroke hi",
+                expected: lo.len(),
+                got: hi.len(),
+            });
+        }
         for (&a, &b) in lo.iter().zip(hi) {
             if a.is_nan() || b.is_nan() {
                 return Err(Error::NonFinite {
@@ -338,10 +341,10 @@ impl Stroke {
                 });
             }
             if a >= b {
-                return Err(Error::EmptyRange {
+                return Err(Error::InvalidRange {
                     name: "stroke",
-                    lo: a,
-                    hi: b,
+                    min: a,
+                    max: b,
                 });
             }
         }
@@ -362,13 +365,16 @@ impl Stroke {
     /// Checks `q` against the stroke.
     ///
     /// # Errors
-    /// [`Error::StrokeExceeded`] for the first violated bound.
-    ///
-    /// # Panics
-    /// If `q` has the wrong length.
-    #[track_caller]
+    /// [`Error::StrokeExceeded`] for the first violated bound; [`Error::DimensionMismatch`] if
+    /// `q` has the wrong length.
     pub fn check(&self, q: &[f64]) -> Result<()> {
-        assert_eq!(q.len(), self.lo.len(), "q has the wrong dimension");
+        if q.len() != self.lo.len() {
+            return Err(Error::DimensionMismatch {
+                name: "q",
+                expected: self.lo.len(),
+                got: q.len(),
+            });
+        }
         for (index, &value) in q.iter().enumerate() {
             let (lo, hi) = (self.lo[index], self.hi[index]);
             if !(lo..=hi).contains(&value) {

@@ -447,7 +447,7 @@ impl TwoMassJoint {
     /// The motor motion on `[t0, t1]` sampled every `dt` (s), both ends included.
     ///
     /// # Errors
-    /// [`Error::EmptyRange`] unless `t0 < t1`; [`Error::NonPositive`] for `dt`;
+    /// [`Error::InvalidRange`] unless `t0 < t1`; [`Error::NonPositive`] for `dt`;
     /// [`Error::TooLarge`] for more than [`TRAJECTORY_MAX_POINTS`] points (also when
     /// `t1 − t0` overflows); as [`Self::inverse_dynamics`].
     pub fn trajectory(&self, t0: f64, t1: f64, dt: f64) -> Result<Vec<MotorState>> {
@@ -455,10 +455,10 @@ impl TwoMassJoint {
         ensure_finite("t1", t1)?;
         ensure_positive("dt", dt)?;
         if t0 >= t1 {
-            return Err(Error::EmptyRange {
+            return Err(Error::InvalidRange {
                 name: "time",
-                lo: t0,
-                hi: t1,
+                min: t0,
+                max: t1,
             });
         }
         let steps = ((t1 - t0) / dt).ceil();
@@ -527,7 +527,7 @@ impl DcMotor {
     /// Validated motor.
     ///
     /// # Errors
-    /// [`Error::NonPositive`] / [`Error::NonFinite`]; [`Error::EmptyRange`] for η > 1.
+    /// [`Error::NonPositive`] / [`Error::NonFinite`]; [`Error::OutOfRange`] for η > 1.
     pub fn new(
         resistance: f64,
         torque_constant: f64,
@@ -553,10 +553,11 @@ impl DcMotor {
     pub fn validate(&self) -> Result<()> {
         ensure_positive("gear_efficiency", self.gear_efficiency)?;
         if self.gear_efficiency > 1.0 {
-            return Err(Error::EmptyRange {
+            return Err(Error::OutOfRange {
                 name: "gear_efficiency",
-                lo: self.gear_efficiency,
-                hi: 1.0,
+                value: self.gear_efficiency,
+                min: 0.0,
+                max: 1.0,
             });
         }
         ensure_positive("resistance", self.resistance)?;
@@ -628,7 +629,7 @@ impl StiffnessMechanism {
     /// Validated mechanism.
     ///
     /// # Errors
-    /// [`Error::NonPositive`] / [`Error::Negative`] / [`Error::NonFinite`]; [`Error::EmptyRange`]
+    /// [`Error::NonPositive`] / [`Error::Negative`] / [`Error::NonFinite`]; [`Error::OutOfRange`]
     /// for η_s > 1.
     pub fn new(spring_constant: f64, friction: f64, efficiency: f64) -> Result<Self> {
         let m = Self {
@@ -648,10 +649,11 @@ impl StiffnessMechanism {
     pub fn validate(&self) -> Result<()> {
         ensure_positive("efficiency", self.efficiency)?;
         if self.efficiency > 1.0 {
-            return Err(Error::EmptyRange {
+            return Err(Error::OutOfRange {
                 name: "efficiency",
-                lo: self.efficiency,
-                hi: 1.0,
+                value: self.efficiency,
+                min: 0.0,
+                max: 1.0,
             });
         }
         ensure_positive("spring_constant", self.spring_constant)?;
@@ -864,7 +866,7 @@ fn equilibrium_stiffness<D: VsaDesign>(
             return Ok((e.stiffness, g, r0));
         }
     }
-    Err(Error::NotConverged {
+    Err(Error::NoConvergence {
         what: "equilibrium position",
         t,
         residual,
@@ -905,9 +907,9 @@ pub struct TrackPoint {
 ///
 /// # Errors
 /// [`TwoMassJoint::validate`] errors; [`Error::NonFinite`] for a non-finite `q0`;
-/// [`Error::NotConverged`] if Newton fails (at most [`TRACK_MAX_NEWTON`] iterations per grid
+/// [`Error::NoConvergence`] if Newton fails (at most [`TRACK_MAX_NEWTON`] iterations per grid
 /// point; e.g. the demanded (F, K) is outside the design's range); design domain errors;
-/// [`Error::NonPositive`] for bad `dt`, `t_end`; [`Error::EmptyRange`] if the grid has a single
+/// [`Error::NonPositive`] for bad `dt`, `t_end`; [`Error::InvalidRange`] if the grid has a single
 /// point (`t_end < dt/2`: no velocity can be differenced); [`Error::TooLarge`] beyond
 /// [`TRAJECTORY_MAX_POINTS`] points; [`Error::NonFiniteDerived`] if a velocity or power
 /// overflows.
@@ -943,10 +945,10 @@ pub fn track_link<D: VsaDesign>(
     }
     if ratio < 1.0 {
         // one grid point: q̇ = Δq/Δt would be 0/0
-        return Err(Error::EmptyRange {
+        return Err(Error::InvalidRange {
             name: "track_link time grid [0, t_end] (t_end < dt/2)",
-            lo: 0.0,
-            hi: t_end,
+            min: 0.0,
+            max: t_end,
         });
     }
     let n = ratio as usize;
@@ -994,7 +996,7 @@ pub fn track_link<D: VsaDesign>(
             q -= step;
         }
         if !converged {
-            return Err(Error::NotConverged {
+            return Err(Error::NoConvergence {
                 what: "track_link",
                 t,
                 residual,

@@ -299,7 +299,7 @@ fn track_link_single_point_is_typed_error() {
         1e-4,
         1e-3,
     );
-    assert!(matches!(r, Err(Error::EmptyRange { .. })), "{r:?}");
+    assert!(matches!(r, Err(Error::InvalidRange { .. })), "{r:?}");
 }
 
 /// Regression: `KernelSplit::new` of a matrix without rows or columns (a design without
@@ -368,7 +368,7 @@ fn unvalidated_parameter_literals_are_rejected_on_use() {
             0.1,
             1e-3
         ),
-        Err(Error::EmptyRange {
+        Err(Error::OutOfRange {
             name: "gear_efficiency",
             ..
         })
@@ -433,4 +433,63 @@ fn overflowing_complement_norm_is_typed_error() {
     };
     let r = Controller::Nominal.rate(&p, &demand);
     assert!(matches!(r, Err(Error::NonFiniteDerived { .. })), "{r:?}");
+}
+
+/// Lengths that do not match are typed errors naming the argument, not panics.
+#[test]
+fn wrong_lengths_are_dimension_mismatches() {
+    assert!(matches!(
+        Stroke::new(&[0.0, 0.0], &[1.0]),
+        Err(Error::DimensionMismatch {
+            name: "stroke hi",
+            expected: 2,
+            got: 1
+        })
+    ));
+    let s = Stroke::new(&[0.0, 0.0], &[1.0, 1.0]).expect("valid");
+    assert!(matches!(
+        s.check(&[0.5]),
+        Err(Error::DimensionMismatch {
+            name: "q",
+            expected: 2,
+            got: 1
+        })
+    ));
+    let v = DVector::from_vec(vec![1.0, 1.0]);
+    assert!(matches!(
+        weighted_pinv(&v, &DMatrix::identity(3, 2), 1.0),
+        Err(Error::DimensionMismatch {
+            name: "inverse_metric rows",
+            expected: 2,
+            got: 3
+        })
+    ));
+    assert!(matches!(
+        weighted_pinv(&v, &DMatrix::identity(2, 3), 1.0),
+        Err(Error::DimensionMismatch {
+            name: "inverse_metric columns",
+            ..
+        })
+    ));
+}
+
+/// An efficiency above 1 is a value outside its closed interval [0, 1].
+#[test]
+fn efficiency_above_one_is_out_of_range() {
+    let r = DcMotor {
+        gear_efficiency: 1.5,
+        ..DcMotor::assumed_awas_main(Regeneration::Lost)
+    }
+    .validate();
+    assert!(
+        matches!(
+            r,
+            Err(Error::OutOfRange {
+                name: "gear_efficiency",
+                max: 1.0,
+                ..
+            })
+        ),
+        "{r:?}"
+    );
 }

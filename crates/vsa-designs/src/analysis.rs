@@ -45,7 +45,7 @@ pub struct EfficiencyReport {
 ///
 /// # Errors
 /// The design's configuration errors (those of [`VsaDesign::evaluate`]);
-/// [`crate::Error::NotConverged`] if the (bounded) SVD of `A` fails;
+/// [`crate::Error::NoConvergence`] if the (bounded) SVD of `A` fails;
 /// [`crate::Error::NonFiniteDerived`] if `∂K/∂q · v` overflows.
 ///
 /// # Examples

@@ -52,7 +52,7 @@ impl DatasheetSpec {
     /// Validate the fields.
     ///
     /// # Errors
-    /// [`Error::EmptyRange`] for an inverted box, [`Error::NonFinite`] for a bound or a box
+    /// [`Error::InvalidRange`] for an inverted box, [`Error::NonFinite`] for a bound or a box
     /// width `hi − lo` that is not finite, [`Error::NonPositive`] for sizes below their minimum,
     /// [`Error::TooLarge`] beyond [`DATASHEET_MAX_POINTS`] grid points (or presets, curve
     /// points, path points) or [`DATASHEET_MAX_EDGES`] grid edges.
@@ -61,10 +61,10 @@ impl DatasheetSpec {
             ensure_finite("q_box", lo)?;
             ensure_finite("q_box", hi)?;
             if lo >= hi {
-                return Err(Error::EmptyRange {
+                return Err(Error::InvalidRange {
                     name: "q_box",
-                    lo,
-                    hi,
+                    min: lo,
+                    max: hi,
                 });
             }
             // the grid is lo + (hi − lo)·i/(grid − 1): the width must be representable
@@ -265,7 +265,7 @@ fn equilibrium<D: VsaDesign>(
         c = c.with_r(c.r() + gap / e.stiffness)?;
     }
     let f = design.force(&c)? - f_target;
-    Err(Error::NotConverged {
+    Err(Error::NoConvergence {
         what: "static equilibrium F(q, r) = −held_load",
         iterations: EQUILIBRIUM_MAX_ITER,
         residual: f,
@@ -295,7 +295,7 @@ impl PartialOrd for Node {
 ///
 /// # Errors
 /// [`DatasheetSpec::validate`] errors; [`Error::DimensionMismatch`] unless `spec.q_box` has
-/// one range per q; [`Error::EmptyRange`] when no grid point is valid;
+/// one range per q; [`Error::InvalidRange`] when no grid point is valid;
 /// [`Error::NonFiniteDerived`] when an energy of the sheet overflows. Newton is bounded
 /// (50 steps per grid point; a point that does not converge is skipped), and so are the grid
 /// ([`DATASHEET_MAX_POINTS`]) and the path search ([`DATASHEET_MAX_EDGES`]).
@@ -365,10 +365,10 @@ pub fn datasheet<D: VsaDesign>(design: &D, spec: &DatasheetSpec) -> Result<Datas
         }
     }
     let valid: Vec<usize> = (0..total).filter(|&i| pts[i].is_some()).collect();
-    let (&first, _) = valid.split_first().ok_or(Error::EmptyRange {
+    let (&first, _) = valid.split_first().ok_or(Error::InvalidRange {
         name: "valid configurations in q_box",
-        lo: 0.0,
-        hi: 0.0,
+        min: 0.0,
+        max: 0.0,
     })?;
     let k_of = |i: usize| pts[i].as_ref().map_or(f64::NAN, |p| p.1);
     let h_of = |i: usize| pts[i].as_ref().map_or(f64::NAN, |p| p.2);

@@ -88,9 +88,9 @@ pub enum Error {
         /// Smallest singular value of `∂(r₀, K)/∂q`.
         min_singular_value: f64,
     },
-    /// An iterative solve did not converge.
+    /// An iterative solve reached its iteration budget without converging.
     #[error("`{what}` did not converge in {iterations} iterations (residual {residual:e})")]
-    NotConverged {
+    NoConvergence {
         /// What was being solved.
         what: &'static str,
         /// Iterations used.
@@ -98,15 +98,15 @@ pub enum Error {
         /// Final residual.
         residual: f64,
     },
-    /// A range whose bounds are inverted or empty.
-    #[error("range `{name}` is empty: [{lo}, {hi}]")]
-    EmptyRange {
+    /// A range or grid that is empty or inverted (`min ≥ max`, or no admissible point in it).
+    #[error("range `{name}` is empty or inverted: [{min}, {max}]")]
+    InvalidRange {
         /// Name of the range.
         name: &'static str,
-        /// Lower bound.
-        lo: f64,
-        /// Upper bound.
-        hi: f64,
+        /// Lower end.
+        min: f64,
+        /// Upper end.
+        max: f64,
     },
     /// A requested size (grid points, iterations) exceeds the crate's bound, so the
     /// computation would not fit in memory or time.

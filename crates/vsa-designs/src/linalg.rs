@@ -49,7 +49,7 @@ fn conditioned(m: &DMatrix<f64>) -> (DMatrix<f64>, f64) {
 /// decomposed as `m / scale`: returns `(svd, scale)` (`scale = 1` for ordinary entries). Singular values of `m` are `scale · svd.singular_values`.
 ///
 /// # Errors
-/// [`Error::NotConverged`] if the bounded iteration does not converge or returns non-finite
+/// [`Error::NoConvergence`] if the bounded iteration does not converge or returns non-finite
 /// values; [`Error::NonFiniteDerived`] for an empty or non-finite matrix.
 pub(crate) fn svd(
     m: &DMatrix<f64>,
@@ -61,7 +61,7 @@ pub(crate) fn svd(
     let svd = scaled
         .try_svd(want_u, want_v, f64::EPSILON, DECOMPOSITION_MAX_ITERATIONS)
         .filter(|s| s.singular_values.iter().all(|v| v.is_finite()))
-        .ok_or(Error::NotConverged {
+        .ok_or(Error::NoConvergence {
             what: "singular value decomposition",
             iterations: DECOMPOSITION_MAX_ITERATIONS,
             residual: f64::NAN,
@@ -80,7 +80,7 @@ pub(crate) fn symmetric_eigenvalues(m: &DMatrix<f64>) -> Result<DVector<f64>> {
     let (scaled, scale) = conditioned(&sym);
     let eig = nalgebra::SymmetricEigen::try_new(scaled, f64::EPSILON, DECOMPOSITION_MAX_ITERATIONS)
         .filter(|e| e.eigenvalues.iter().all(|v| v.is_finite()))
-        .ok_or(Error::NotConverged {
+        .ok_or(Error::NoConvergence {
             what: "symmetric eigenvalue decomposition",
             iterations: DECOMPOSITION_MAX_ITERATIONS,
             residual: f64::NAN,

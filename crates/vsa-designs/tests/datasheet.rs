@@ -76,7 +76,7 @@ fn bad_specs_are_typed_errors() {
     let d = VsaUt::new(VsaUtParams::report_d5_1()).unwrap();
     assert!(matches!(
         datasheet(&d, &spec(vec![(1.0, 0.3), (-0.1, 0.1)])),
-        Err(Error::EmptyRange { .. })
+        Err(Error::InvalidRange { .. })
     ));
     let mut s = spec(vec![(0.3, 1.2), (-0.1, 0.1)]);
     s.max_deflection = 0.0;
@@ -84,7 +84,7 @@ fn bad_specs_are_typed_errors() {
     // a box entirely outside the domain (q1 < 0)
     assert!(matches!(
         datasheet(&d, &spec(vec![(-1.0, -0.5), (-0.1, 0.1)])),
-        Err(Error::EmptyRange { .. })
+        Err(Error::InvalidRange { .. })
     ));
 }
 

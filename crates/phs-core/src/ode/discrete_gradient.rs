@@ -347,7 +347,7 @@ impl<P: PortHamiltonian> DiscreteGradient<P> {
     /// # Errors
     /// [`Error::DimensionMismatch`] if `u.len() != input_dim`; [`Error::NonFinite`] for a
     /// non-finite input; [`Error::NoConvergence`] if Newton's method does not converge in
-    /// `max_newton` iterations; [`Error::SingularMatrix`] for a singular Newton matrix;
+    /// `max_newton` iterations; [`Error::Singular`] for a singular Newton matrix;
     /// [`Error::NonFiniteState`] if the model returns non-finite values or an energy of the
     /// step (stored, supplied, dissipated) is not finite; the state is then unchanged.
     pub fn step(&mut self, u: &DVector<f64>) -> Result<DgStep> {
@@ -387,7 +387,7 @@ impl<P: PortHamiltonian> DiscreteGradient<P> {
                 fd_jacobian(|z| self.residual(z, u), &y, &f, &mut jac);
                 let l = jac.clone().lu();
                 if !l.is_invertible() || jac.iter().any(|c| !c.is_finite()) {
-                    return Err(Error::SingularMatrix { t: self.t });
+                    return Err(Error::Singular { t: self.t });
                 }
                 lu = Some(l);
             }
@@ -395,7 +395,7 @@ impl<P: PortHamiltonian> DiscreteGradient<P> {
                 .as_ref()
                 .expect("LU computed above")
                 .solve(&(-&f))
-                .ok_or(Error::SingularMatrix { t: self.t })?;
+                .ok_or(Error::Singular { t: self.t })?;
             y += &delta;
             iterations += 1;
             let dn = delta.amax();

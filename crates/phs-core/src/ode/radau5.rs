@@ -68,7 +68,7 @@ const FAC_R: f64 = 0.125;
 const QUOT1: f64 = 1.0;
 const QUOT2: f64 = 1.2;
 /// Consecutive singular iteration matrices tolerated (each halves h) before
-/// [`Error::SingularMatrix`] (Hairer's limit).
+/// [`Error::Singular`] (Hairer's limit).
 const MAX_SINGULAR: usize = 5;
 
 /// Tolerances as RADAU5 uses them internally (Hairer & Wanner 1996, Sec. IV.8): the embedded
@@ -117,7 +117,7 @@ enum Newton {
 /// overrides it).
 ///
 /// # Errors
-/// Besides those of the [module docs](super): [`Error::SingularMatrix`] after
+/// Besides those of the [module docs](super): [`Error::Singular`] after
 /// 5 consecutive singular iteration matrices (each halves h). A failed Newton iteration halves
 /// (or, if it diverges slowly, shrinks) h and retries; repeated failure ends in
 /// [`Error::StepSizeUnderflow`] or [`Error::TooManySteps`].
@@ -626,7 +626,7 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Radau5<S, E> {
             if self.h_lu != h && !self.decompose(h) {
                 singular += 1;
                 if singular > MAX_SINGULAR {
-                    return Err(Error::SingularMatrix { t: self.t }.into());
+                    return Err(Error::Singular { t: self.t }.into());
                 }
                 self.stats.rejected += 1;
                 h *= 0.5;
