@@ -19,6 +19,8 @@ use crate::multibody::{
 };
 use crate::{Error, Result};
 
+mod stepper;
+
 /// The three leg concepts of report §2.3.2 (Figures 2.16–2.18).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -954,6 +956,7 @@ impl Hexapod {
             electrical: l[5],
             leg_spring_stored: l[6],
             leg_spring_returned: l[7],
+            numerical_dissipation: 0.0,
         }
     }
 
@@ -1005,9 +1008,10 @@ impl Hexapod {
     /// The run stops early — a typed outcome, not an error — when the body falls (its centre
     /// below `opts.fall_height`) or flips (tilt above `opts.max_tilt`).
     ///
-    /// Bounded in time by [`RunOptions::step_budget`] attempted DOPRI5 steps (six right-hand
-    /// side evaluations each, plus the bounded event location) and in memory by
-    /// [`RunOptions::MAX_SAMPLES`].
+    /// Bounded in time by [`RunOptions::step_budget`] attempted steps (DOPRI5: six
+    /// right-hand side evaluations each, plus the bounded event location; the fixed-step
+    /// [`Integrator::LinearlyImplicit`] refuses a run that needs more steps than the budget
+    /// before it starts) and in memory by [`RunOptions::MAX_SAMPLES`].
     ///
     /// # Errors
     /// [`RunOptions::validate`]; integrator errors (`TooManySteps` when the step budget is
@@ -1015,6 +1019,18 @@ impl Hexapod {
     pub fn run(&self, opts: &RunOptions) -> Result<RunResult> {
         opts.validate()?;
         let x0 = self.initial_state(0.001)?;
+        if let Integrator::LinearlyImplicit { step } = opts.integrator {
+            let r = self.run_fixed_step(opts, step, &x0)?;
+            return Ok(self.assemble(
+                opts,
+                &x0,
+                r.samples,
+                r.outcome,
+                r.ledger_start,
+                r.ledger_end,
+                r.stats,
+            ));
+        }
         let n_samples = (opts.duration / opts.sample_dt).floor() as usize;
         let times: Vec<f64> = (1..=n_samples).map(|k| k as f64 * opts.sample_dt).collect();
         let so = SolverOptions::new(opts.rtol, opts.atol)?
@@ -1031,27 +1047,10 @@ impl Hexapod {
         }
         let outcome = match sol.stop {
             StopReason::ReachedEnd => RunOutcome::Completed,
-            StopReason::Event { index, t } => {
-                let s = self.sample(t, sol.last_state());
-                RunOutcome::Fell {
-                    t,
-                    cause: if index == 0 {
-                        FallCause::BodyOnGround {
-                            height: s.position.z,
-                        }
-                    } else {
-                        FallCause::Flipped {
-                            tilt: s.up_z.clamp(-1.0, 1.0).acos(),
-                        }
-                    },
-                }
-            }
+            StopReason::Event { index, t } => self.fell(t, sol.last_state(), index),
         };
         // ledger at the start of the measurement window (dense output sample) and at the end
-        let k0 = samples
-            .iter()
-            .position(|s| s.t >= opts.settle - 1e-12)
-            .unwrap_or(0);
+        let k0 = settle_index(&samples, opts);
         let x_settle = if k0 == 0 {
             x0.clone()
         } else {
@@ -1059,7 +1058,49 @@ impl Hexapod {
         };
         let ledger_start = self.ledger(samples[k0].t, &x_settle);
         let ledger_end = self.ledger(sol.t_final, sol.last_state());
-        let ledger_initial = self.ledger(0.0, &x0);
+        Ok(self.assemble(
+            opts,
+            &x0,
+            samples,
+            outcome,
+            ledger_start,
+            ledger_end,
+            sol.stats,
+        ))
+    }
+
+    /// The outcome of fall event `index` (0: body on the ground, 1: flipped) at time `t`,
+    /// state `x`.
+    fn fell(&self, t: f64, x: &[f64], index: usize) -> RunOutcome {
+        let s = self.sample(t, x);
+        RunOutcome::Fell {
+            t,
+            cause: if index == 0 {
+                FallCause::BodyOnGround {
+                    height: s.position.z,
+                }
+            } else {
+                FallCause::Flipped {
+                    tilt: s.up_z.clamp(-1.0, 1.0).acos(),
+                }
+            },
+        }
+    }
+
+    /// The [`RunResult`] of a run's samples, outcome and ledgers.
+    #[allow(clippy::too_many_arguments)]
+    fn assemble(
+        &self,
+        opts: &RunOptions,
+        x0: &[f64],
+        samples: Vec<Sample>,
+        outcome: RunOutcome,
+        ledger_start: Ledger,
+        ledger_end: Ledger,
+        stats: SolverStats,
+    ) -> RunResult {
+        let k0 = settle_index(&samples, opts);
+        let ledger_initial = self.ledger(0.0, x0);
         let metrics = match outcome {
             RunOutcome::Completed => Some(Metrics::from_run(
                 self,
@@ -1070,17 +1111,25 @@ impl Hexapod {
             )),
             RunOutcome::Fell { .. } => None,
         };
-        Ok(RunResult {
+        RunResult {
             outcome,
             samples,
             ledger_initial,
             ledger_start,
             ledger_end,
             metrics,
-            steps: sol.stats.steps,
-            stats: sol.stats,
-        })
+            steps: stats.steps,
+            stats,
+        }
     }
+}
+
+/// Index of the first sample of the measurement window (at or after `opts.settle`).
+fn settle_index(samples: &[Sample], opts: &RunOptions) -> usize {
+    samples
+        .iter()
+        .position(|s| s.t >= opts.settle - 1e-12)
+        .unwrap_or(0)
 }
 
 struct Eval {
@@ -1144,6 +1193,11 @@ pub struct RunOptions {
     /// Bdf 1.0×, Radau5 0.15× real time); [`Method::Rk4`] needs a fixed step, which this
     /// options struct does not set, and is refused.
     pub method: Method,
+    /// Which integrator runs: [`Integrator::Adaptive`] (default: `method` with `rtol`,
+    /// `atol`) or the fixed-step [`Integrator::LinearlyImplicit`]. Options serialised without
+    /// this field read back with the default.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub integrator: Integrator,
     /// Relative tolerance, default 1e-5.
     pub rtol: f64,
     /// Absolute tolerance (state units), default 1e-7.
@@ -1183,6 +1237,7 @@ impl Default for RunOptions {
             settle: 1.5,
             sample_dt: 0.005,
             method: Method::Dopri5,
+            integrator: Integrator::Adaptive,
             rtol: 1e-5,
             atol: 1e-7,
             max_steps: 200_000,
@@ -1256,6 +1311,10 @@ impl RunOptions {
         in_range("max_tilt", self.max_tilt, 0.0, std::f64::consts::PI)?;
         positive("smooth_height_rms", self.smooth_height_rms)?;
         positive("smooth_pitch_rms", self.smooth_pitch_rms)?;
+        if let Integrator::LinearlyImplicit { step } = self.integrator {
+            positive("step", step)?;
+            in_range("step", step, 0.0, self.sample_dt)?;
+        }
         if !matches!(self.method, Method::Dopri5 | Method::Radau5 | Method::Bdf) {
             return Err(phs_core::Error::UnsupportedMethod {
                 method: self.method,
@@ -1265,6 +1324,30 @@ impl RunOptions {
         }
         Ok(())
     }
+}
+
+/// The integrator of [`Hexapod::run`].
+///
+/// The linearly implicit method is the hexapod's own, not a generic
+/// [`phs_core::ode::Method`]: its matrix `M(q) + h D + h² K` is built from the multibody's
+/// mass matrix and the hexapod's force structure (joint spring–dampers, servo gains, foot
+/// contacts through the foot Jacobians) and solved by one articulated-body pass, which an
+/// [`OdeSystem`] (a right-hand side and a dense Jacobian) does not expose.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Integrator {
+    /// The adaptive [`RunOptions::method`] with `rtol`, `atol` (default).
+    #[default]
+    Adaptive,
+    /// Linearly implicit Euler (a first-order W-method) with a fixed step: implicit in the
+    /// joint springs and dampers, the unsaturated servo gains, the stance feet's normal
+    /// stiffness and damping and the friction damping; symplectic in the positions
+    /// (`q⁺ = q ⊕ h v⁺`); see `docs/models/hexapod.md`. The step actually used divides
+    /// `sample_dt`: `sample_dt / ⌈sample_dt / step⌉`.
+    LinearlyImplicit {
+        /// Largest step (s), in `(0, sample_dt]`.
+        step: f64,
+    },
 }
 
 /// How a run ended.
@@ -1353,11 +1436,17 @@ pub struct Ledger {
     pub leg_spring_stored: f64,
     /// Energy returned by the leg springs (Σ over legs of ∫ max(0, −P_spring)).
     pub leg_spring_returned: f64,
+    /// Energy removed by the integrator (J; negative if it added energy): for
+    /// [`Integrator::LinearlyImplicit`] the sum over the steps of each step's energy-balance
+    /// defect, stored energy at its start + h × booked net flow − stored energy at its end;
+    /// 0 for [`Integrator::Adaptive`] (whose residual is its integration error, not booked).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub numerical_dissipation: f64,
 }
 
 impl Ledger {
     /// Number of energies in [`Ledger::entries`].
-    pub const ENTRIES: usize = 12;
+    pub const ENTRIES: usize = 13;
 
     /// The energies (J) with their field names, in declaration order (without the time):
     /// for tables and CSV files.
@@ -1386,6 +1475,7 @@ impl Ledger {
             ("electrical", self.electrical),
             ("leg_spring_stored", self.leg_spring_stored),
             ("leg_spring_returned", self.leg_spring_returned),
+            ("numerical_dissipation", self.numerical_dissipation),
         ]
     }
 
@@ -1395,7 +1485,8 @@ impl Ledger {
     }
 
     /// Closure residual against `initial` (J):
-    /// `ΔE_stored − (W⁺ + W⁻) + D_leg + D_dec + D_contact` (zero up to integration error).
+    /// `ΔE_stored − (W⁺ + W⁻) + D_leg + D_dec + D_contact + D_numerical` (zero up to the
+    /// integration error of an adaptive run, up to round-off for a linearly implicit one).
     pub fn residual(&self, initial: &Ledger) -> f64 {
         (self.stored() - initial.stored())
             - (self.actuator_positive + self.actuator_negative
@@ -1404,6 +1495,19 @@ impl Ledger {
             + (self.leg_damping - initial.leg_damping)
             + (self.decoupler_damping - initial.decoupler_damping)
             + (self.contact_dissipation - initial.contact_dissipation)
+            + (self.numerical_dissipation - initial.numerical_dissipation)
+    }
+
+    /// Energy throughput since `initial` (J): positive and negative actuator work in absolute
+    /// value plus every dissipation line (the physical ones and the numerical one in absolute
+    /// value), the scale of [`Ledger::residual`].
+    pub fn throughput(&self, initial: &Ledger) -> f64 {
+        (self.actuator_positive - initial.actuator_positive).abs()
+            + (self.actuator_negative - initial.actuator_negative).abs()
+            + (self.leg_damping - initial.leg_damping)
+            + (self.decoupler_damping - initial.decoupler_damping)
+            + (self.contact_dissipation - initial.contact_dissipation)
+            + (self.numerical_dissipation - initial.numerical_dissipation).abs()
     }
 }
 

@@ -15,8 +15,8 @@ pub use error::{Error, Result};
 pub use gait::{Gait, LEG_COUNT, Leg};
 pub use hexapod::{
     ContactParams, DecouplerParams, FallCause, Hexapod, HexapodForces, HexapodParams, HipTorques,
-    JointRole, LEDGER_STATES, Ledger, LegConcept, Metrics, RunOptions, RunOutcome, RunResult,
-    Sample, ServoParams,
+    Integrator, JointRole, LEDGER_STATES, Ledger, LegConcept, Metrics, RunOptions, RunOutcome,
+    RunResult, Sample, ServoParams,
 };
 pub use mjcf::{mjcf_body_name, mjcf_joint_name};
 pub use multibody::{

@@ -12,7 +12,9 @@ use crate::error::{finite, non_negative, positive};
 use crate::{Error, Result};
 
 mod algorithms;
+mod implicit;
 pub use algorithms::{DynamicsWorkspace, Energy, Expressed};
+pub(crate) use implicit::AugmentedFactor;
 
 /// Standard gravity g₀ = 9.806 65 m/s², the default gravity of [`crate::HexapodParams`] (the one
 /// value of the workspace, [`phs_core::STANDARD_GRAVITY`]).
@@ -309,6 +311,9 @@ pub struct Kinematics {
     pub pose: Vec<Isometry3<f64>>,
     /// Twist of body i in its own coordinates, angular first.
     pub twist: Vec<Vector6<f64>>,
+    /// `Ad(X_iλ)`, the parent → body twist transform of every body (identity for the base),
+    /// computed once here and reused by the dynamics of the same state.
+    pub(crate) xm: Vec<Matrix6<f64>>,
 }
 
 impl Multibody {
@@ -487,6 +492,7 @@ impl Multibody {
         let mut kin = Kinematics {
             pose: Vec::with_capacity(n + 1),
             twist: Vec::with_capacity(n + 1),
+            xm: Vec::with_capacity(n + 1),
         };
         self.kinematics_into(pos, vel, &mut kin);
         kin
@@ -503,9 +509,11 @@ impl Multibody {
         assert_eq!(vel.len(), self.nv(), "velocity length");
         let n = self.joint_count();
         let (jo, jv) = (self.joint_offset(), self.joint_velocity_offset());
-        let (pose, twist) = (&mut kin.pose, &mut kin.twist);
+        let (pose, twist, xm) = (&mut kin.pose, &mut kin.twist, &mut kin.xm);
         pose.clear();
         twist.clear();
+        xm.clear();
+        xm.push(Matrix6::identity());
         pose.push(self.base_pose(pos));
         twist.push(if self.is_floating() {
             Vector6::from_column_slice(&vel[0..6])
@@ -520,6 +528,7 @@ impl Multibody {
             pose.push(p);
             let v = m * twist[b.parent] + self.motion_subspace(i) * vel[jv + i - 1];
             twist.push(v);
+            xm.push(m);
         }
     }
 
@@ -692,10 +701,14 @@ impl Multibody {
         acc: &mut [f64],
     ) {
         let n = self.joint_count();
-        let jo = self.joint_offset();
         let jv = self.joint_velocity_offset();
+        // Ad(X_iλ): parent → body twists, from the kinematics of the same state (a
+        // `Kinematics` that does not carry them, e.g. a default value, gets them here)
+        if kin.xm.len() != n + 1 {
+            self.joint_transforms(pos, &mut s.xm);
+        }
         let AbaScratch {
-            xm,
+            xm: xm_own,
             ia,
             pa,
             c,
@@ -704,9 +717,11 @@ impl Multibody {
             u,
             a,
         } = s;
-        // Ad(X_iλ): parent → body twists
-        xm.clear();
-        xm.push(Matrix6::identity());
+        let xm: &[Matrix6<f64>] = if kin.xm.len() == n + 1 {
+            &kin.xm
+        } else {
+            xm_own
+        };
         ia.clear();
         ia.extend_from_slice(&self.spatial);
         pa.clear();
@@ -714,9 +729,6 @@ impl Multibody {
         c.resize(n + 1, Vector6::zeros());
         for i in 0..=n {
             if i > 0 {
-                xm.push(adjoint_matrix(
-                    &self.joint_pose(i, pos[jo + i - 1]).inverse(),
-                ));
                 let s = self.motion_subspace(i);
                 c[i] = cross_motion(&kin.twist[i], &(s * vel[jv + i - 1]));
             }

@@ -252,6 +252,7 @@ impl Multibody {
             kin: Kinematics {
                 pose: Vec::with_capacity(n1),
                 twist: Vec::with_capacity(n1),
+                xm: Vec::with_capacity(n1),
             },
             xm: Vec::with_capacity(n1),
             ic: Vec::with_capacity(n1),
@@ -265,7 +266,7 @@ impl Multibody {
     }
 
     /// `Ad(X_iλ)` for every body (identity for the base) into `xm`.
-    fn joint_transforms(&self, pos: &[f64], xm: &mut Vec<Matrix6<f64>>) {
+    pub(super) fn joint_transforms(&self, pos: &[f64], xm: &mut Vec<Matrix6<f64>>) {
         let jo = self.joint_offset();
         xm.clear();
         xm.push(Matrix6::identity());
@@ -410,8 +411,8 @@ impl Multibody {
         let n = self.joint_count();
         let jv = self.joint_velocity_offset();
         self.kinematics_into(pos, vel, &mut ws.kin);
-        self.joint_transforms(pos, &mut ws.xm);
-        let DynamicsWorkspace { kin, xm, a, f, .. } = ws;
+        let DynamicsWorkspace { kin, a, f, .. } = ws;
+        let xm = &kin.xm;
         a.clear();
         a.push(if self.is_floating() {
             Vector6::from_column_slice(&acc[0..6])
@@ -660,8 +661,14 @@ impl Multibody {
     pub fn integrate(&self, pos: &[f64], vel: &[f64], dt: f64) -> Result<Vec<f64>> {
         self.check_state(pos, vel)?;
         crate::error::finite("dt", dt)?;
-        let (jo, jv) = (self.joint_offset(), self.joint_velocity_offset());
         let mut out = pos.to_vec();
+        self.integrate_into(pos, vel, dt, &mut out);
+        Ok(out)
+    }
+
+    /// [`Multibody::integrate`] into `out` (length nq; unchecked lengths).
+    pub(crate) fn integrate_into(&self, pos: &[f64], vel: &[f64], dt: f64, out: &mut [f64]) {
+        let (jo, jv) = (self.joint_offset(), self.joint_velocity_offset());
         if self.is_floating() {
             let w = Vector3::new(vel[0], vel[1], vel[2]) * dt;
             let v = Vector3::new(vel[3], vel[4], vel[5]) * dt;
@@ -672,6 +679,5 @@ impl Multibody {
         for k in 0..self.joint_count() {
             out[jo + k] = pos[jo + k] + dt * vel[jv + k];
         }
-        Ok(out)
     }
 }
