@@ -166,15 +166,14 @@ proptest! {
     }
 }
 
-/// Map noise of a stride at rtol = atol = 1e-12: jumps of up to 2.5e-8 in a section
-/// coordinate between neighbouring starts (measured at γ = 0.009: the backward difference of
-/// ∂θ̇⁺/∂z₂ at h = 1e-5 is 0.0109 where h = 1e-4 and 1e-3 give 0.00840 on both sides).
-const MAP_NOISE: f64 = 2.5e-8;
-/// The finite-difference steps of this check: 10 × `SectionCoords::fd_steps`, so that the
-/// noise term `MAP_NOISE/h` stays below the entries (truncation O(h²) is still ≤ 1e-3 of them).
-const FD_STEP_FACTOR: f64 = 10.0;
-/// Central-difference error of an entry: noise `2 MAP_NOISE/(2h_j)` (×2 for margin) plus
-/// truncation `O(h²)`, bounded by 1e-3 of the column's largest entry.
+/// Map noise of a stride at rtol = atol = 1e-12: the largest deviation of a section
+/// coordinate from a local quadratic fit over neighbouring starts, 1.6e-7 (in φ̇⁺; measured
+/// at γ = 0.009, the figures `SectionCoords::fd_steps` documents).
+const MAP_NOISE: f64 = 1.6e-7;
+/// Central-difference error of an entry at the default steps: noise `MAP_NOISE/h_j` plus
+/// truncation `h_j² |S'''|/6`, which the steps keep at or below half the noise term, so
+/// `2 MAP_NOISE/h_j` bounds both; a relative 1e-3 of the column's largest entry adds margin
+/// for the third-derivative estimates behind the steps.
 const FD_TRUNCATION_REL: f64 = 1e-3;
 
 /// Central differences of `map` at `z` with steps `steps`.
@@ -240,11 +239,7 @@ fn stride_map_jacobian_by_sensitivities_matches_finite_differences() {
     let o = CompliantOptions::new(1e-12, 1e-12, Method::Radau5).unwrap();
     let c = find_cycle(&w, &seed_from_rigid(&w, &rigid), 10, 1e-9, &o).unwrap();
     let z = c.fixed_point.z.clone();
-    let steps: Vec<f64> = SectionCoords { walker: &w }
-        .fd_steps()
-        .iter()
-        .map(|h| FD_STEP_FACTOR * h)
-        .collect();
+    let steps = SectionCoords { walker: &w }.fd_steps();
     let full = CompliantMap::full(&w, o.clone());
     let MapOutcome::Step {
         jacobian: Some(js), ..

@@ -6,7 +6,7 @@ use nalgebra::DMatrix;
 use super::dynamics::Layout;
 use super::model::{CompliantWalker, DIM, I_DELTA, NQ};
 use super::stride::{CompliantOptions, CompliantOutcome, CompliantStride, StrideStart};
-use crate::error::Result;
+use crate::error::{Result, ensure_positive};
 use crate::floquet::SectionCoordinate;
 use crate::flow::central_difference_jacobian;
 use crate::hybrid::FailureMode;
@@ -112,24 +112,38 @@ impl SectionCoords<'_> {
         w
     }
 
-    /// Absolute central-difference steps for the section coordinates, scaled to each
-    /// coordinate's size on the cycle and to a map error of ≈ 1e-9 (Radau5 at rtol = atol =
-    /// 1e-12): angles, angular and contact rates 1e-5, penetration `3e-3 z_s` and anchor
-    /// displacement `3e-4 z_s` with `z_s = (M+2m) g/K` the static penetration (1e-7 m and
-    /// 1e-8 m for the report's ground, cycle values ≈ 3e-5 m and 2e-6 m), leg lengths 1e-6 m. Error of an
-    /// entry ≈ 1e-9/(2h) + O(h²): ≤ 5e-3 for the penetration column, ≈ 1e-4 elsewhere.
+    /// Absolute central-difference steps for the section coordinates, chosen from the measured
+    /// noise of the stride map. A central difference of step `h` errs by `≈ ε_i/h` (noise `ε_i`
+    /// of output `i`) plus `h² |∂³S_i/∂z_j³|/6` (truncation), least at
+    /// `h_ij = (3 ε_i/|∂³S_i/∂z_j³|)^{1/3}`; the step of column `j` is about the smallest `h_ij`
+    /// over the outputs, so that truncation stays at or below the noise term in every entry.
+    ///
+    /// Measured at the γ = 0.009 cycle of the report's walker (g = 9.806 65 m/s²), Radau5 at
+    /// rtol = atol = 1e-12: noise (largest deviation from a local quadratic fit over 17 starts
+    /// spaced by a tenth of the old steps) ε = (2.3e-9, 1.5e-7, 1.6e-7, 1.5e-13, 2.1e-8,
+    /// 1.1e-7, 3.6e-11, 3.1e-14) in `[θ⁺, θ̇⁺, φ̇⁺, z⁺, ż⁺, v_s⁺, δ_st⁺, δ_sw⁺]`; third
+    /// derivatives from four-point differences at 30–500× the old steps (the same to two
+    /// digits with BDF). The optimal steps are θ 3.9e-5, θ̇ 1.6e-4, φ̇ 6.3e-3, z 5.7e-7 m,
+    /// ż 6.0e-4, v_s 1.2e-4, δ_st 1.0e-5 m, δ_sw 1.9e-6 m; BDF at 1e-10 (noise up to 7e-8)
+    /// gives the same within a factor 2 (steps go as ε^{1/3}). The steps below: θ 4e-5 rad,
+    /// θ̇ 1.5e-4 rad/s, φ̇ 5e-3 rad/s, ż 5e-4 m/s, v_s 1e-4 m/s and, with `z_s = (M+2m) g/K`
+    /// the static penetration (3.1e-5 m for the report's ground), penetration `0.018 z_s`,
+    /// anchors `0.3 z_s` and `0.06 z_s`. An entry then errs by about `1.5 ε_i/h_j`: ≈ 6e-3 in
+    /// the θ column, ≈ 0.4 in the penetration column (entries up to ≈ 10⁴). The leg
+    /// coordinates of compliant legs (`1e-6` m for lengths, `1e-5` m/s for rates) were not
+    /// re-measured.
     pub fn fd_steps(&self) -> Vec<f64> {
         let p = self.walker.params();
         let zs = p.contact.static_penetration(p.total_mass() * p.gravity);
         let mut h = vec![
-            1e-5,
-            1e-5,
-            1e-5,
-            3e-3 * zs,
-            1e-5,
-            1e-5,
-            3e-4 * zs,
-            3e-4 * zs,
+            4e-5,
+            1.5e-4,
+            5e-3,
+            0.018 * zs,
+            5e-4,
+            1e-4,
+            0.3 * zs,
+            0.06 * zs,
         ];
         if self.walker.compliant_legs() {
             h.extend_from_slice(&[1e-6, 1e-5, 1e-6, 1e-5]);
@@ -299,16 +313,20 @@ impl PoincareMap for CompliantMap<'_> {
     }
 
     /// Central differences with the per-coordinate steps of [`SectionCoords::fd_steps`]
-    /// multiplied by `rel_step / FD_STEP`... (`rel_step` is a scale factor here; `1.0` and
-    /// [`crate::FD_STEP`] both give the documented steps).
+    /// multiplied by `rel_step / FD_STEP` ([`crate::FD_STEP`] gives the documented steps).
+    ///
+    /// # Errors
+    /// [`crate::Error::NonPositive`] for a bad `rel_step`; [`crate::Error::NonFinite`] for a
+    /// step that overflows; [`crate::Error::TrajectoryFailed`] if a perturbed stride fails;
+    /// integrator errors.
     fn jacobian_fd(&self, z: &[f64], rel_step: f64) -> Result<DMatrix<f64>> {
-        let _ = rel_step;
+        let scale = ensure_positive("rel_step", rel_step)? / crate::FD_STEP;
         let r = self.dim();
-        let steps = self.coords().fd_steps();
+        let steps: Vec<f64> = self.coords().fd_steps().iter().map(|h| scale * h).collect();
         let mut jac = DMatrix::zeros(r, r);
         let mut zp = z.to_vec();
         for j in 0..r {
-            let h = steps[j];
+            let h = crate::error::ensure_finite("finite-difference step", steps[j])?;
             zp[j] = z[j] + h;
             let a = self.image(&zp)?;
             zp[j] = z[j] - h;
