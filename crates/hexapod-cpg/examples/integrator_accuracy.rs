@@ -71,7 +71,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut runs: Vec<(String, RunOptions)> = vec![("dopri5 rtol 1e-5".into(), base)];
         for &h in &steps {
             runs.push((
-                format!("lin. implicit h = {} ms", h * 1e3),
+                format!("ROS2 h = {} ms", h * 1e3),
                 RunOptions {
                     integrator: Integrator::LinearlyImplicit { step: h },
                     ..base

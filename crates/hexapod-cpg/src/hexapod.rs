@@ -1339,11 +1339,12 @@ pub enum Integrator {
     /// The adaptive [`RunOptions::method`] with `rtol`, `atol` (default).
     #[default]
     Adaptive,
-    /// Linearly implicit Euler (a first-order W-method) with a fixed step: implicit in the
-    /// joint springs and dampers, the unsaturated servo gains, the stance feet's normal
-    /// stiffness and damping and the friction damping; symplectic in the positions
-    /// (`q⁺ = q ⊕ h v⁺`); see `docs/models/hexapod.md`. The step actually used divides
-    /// `sample_dt`: `sample_dt / ⌈sample_dt / step⌉`.
+    /// The two-stage Rosenbrock-W method ROS2 (second order, L-stable) with a fixed step:
+    /// linearly implicit in the joint springs and dampers, the unsaturated servo gains, the
+    /// stance feet's normal stiffness and damping and the friction (one articulated-body
+    /// factorisation and two right-hand sides per step); see `docs/models/hexapod.md`,
+    /// "Integrators". The step actually used divides `sample_dt`:
+    /// `sample_dt / ⌈sample_dt / step⌉`.
     LinearlyImplicit {
         /// Largest step (s), in `(0, sample_dt]`.
         step: f64,
