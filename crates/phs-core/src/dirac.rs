@@ -22,6 +22,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use crate::linalg::{self, Scaling};
 use crate::matrix::SkewSymmetric;
 use crate::port::{Effort, Flow, Orientation};
 use crate::{Error, Result};
@@ -150,58 +151,29 @@ fn check_ports(ports: &[Port]) -> Result<usize> {
     Ok(n)
 }
 
-/// Upper bound on the implicit-QR sweeps of one SVD: a guard against a non-terminating
-/// iteration. The matrices decomposed here are scaled to entries of at most 1 in modulus, for
-/// which the Golub–Kahan iteration needs a few sweeps per singular value.
-const SVD_MAX_ITERATIONS: usize = 10_000;
-
-/// Relative magnitude below which an entry is flushed to zero before an SVD.
-///
-/// 1e-80, not smaller: an entry of relative size 1e-145 survived a threshold of 1e-150, its
-/// products inside the Golub–Kahan sweeps fell to subnormals and nalgebra's SVD panicked
-/// ("Singular value was NaN"; `vsa_hybrid([1 0 0], −9.07e144)`, regression test in
-/// `tests/fuzz.rs`). Squares of entries ≥ 1e-80 stay normal (≥ 1e-160).
-const FLUSH_TO_ZERO: f64 = 1e-80;
-
-/// Singular values and `Vᵀ` of `m` padded with zero rows to at least square, after scaling
-/// by `1/max(1, max|m_ij|)`. The scaling keeps every intermediate of the SVD finite for
-/// entries up to `f64::MAX`, and leaves the rank decisions below unchanged: the largest
-/// singular value is at least the largest entry, so the relative tolerance
-/// `DIRAC_RTOL · max(σ_max, 1)` scales exactly with the matrix when `max|m_ij| > 1`.
+/// Singular values and `Vᵀ` of `m / max(1, max|m_ij|)` padded with zero rows to at least
+/// square (so that the SVD returns the full right basis), by [`linalg::svd`] with
+/// [`Scaling::UnitMax`]: the division keeps every intermediate finite for entries up to
+/// `f64::MAX`, and leaves the rank decisions of the callers unchanged: the largest singular
+/// value is at least the largest entry, so the relative tolerance `DIRAC_RTOL · max(σ_max, 1)`
+/// scales exactly with the matrix when `max|m_ij| > 1`.
 ///
 /// # Errors
-/// [`Error::NoConvergence`] if the SVD does not converge in [`SVD_MAX_ITERATIONS`].
-fn scaled_svd(m: &DMatrix<f64>) -> Result<(DVector<f64>, DMatrix<f64>, usize)> {
+/// [`Error::NoConvergence`] if the bounded SVD does not converge.
+fn padded_svd(m: &DMatrix<f64>) -> Result<(DVector<f64>, DMatrix<f64>, usize)> {
     let cols = m.ncols();
-    // Pad to at least square so that the SVD returns the full right basis.
     let rows = m.nrows().max(cols);
-    let scale = m.amax().max(1.0);
     let mut padded = DMatrix::zeros(rows, cols);
-    // Entries below FLUSH_TO_ZERO (relative to the largest, 1 after scaling) are set to 0:
-    // subnormal numbers make the Givens rotations of the SVD produce NaN, and such entries
-    // are 70 orders of magnitude below the rank tolerance and far below round-off.
-    let scaled = m.map(|v| {
-        let v = v / scale;
-        if v.abs() < FLUSH_TO_ZERO { 0.0 } else { v }
-    });
-    padded
-        .view_mut((0, 0), (m.nrows(), cols))
-        .copy_from(&scaled);
-    let svd = padded
-        .try_svd(false, true, f64::EPSILON, SVD_MAX_ITERATIONS)
-        .ok_or(Error::NoConvergence {
-            what: "singular value decomposition",
-            iterations: SVD_MAX_ITERATIONS,
-            t: 0.0,
-        })?;
+    padded.view_mut((0, 0), (m.nrows(), cols)).copy_from(m);
+    let svd = linalg::svd(&padded, false, true, Scaling::UnitMax)?.value;
     let v_t = svd.v_t.expect("requested V");
-    Ok((svd.singular_values, v_t, rows.max(cols)))
+    Ok((svd.singular_values, v_t, rows))
 }
 
 /// Orthonormal basis (as rows) of the row space of `m`, and its numerical rank.
 fn row_space(m: &DMatrix<f64>) -> Result<(DMatrix<f64>, usize)> {
     let cols = m.ncols();
-    let (sv, v_t, size) = scaled_svd(m)?;
+    let (sv, v_t, size) = padded_svd(m)?;
     let tol = DIRAC_RTOL * sv.max().max(1.0) * (size as f64);
     let mut idx: Vec<usize> = (0..sv.len()).filter(|&i| sv[i] > tol).collect();
     idx.sort_by(|&a, &b| sv[b].total_cmp(&sv[a]));
@@ -215,7 +187,7 @@ fn row_space(m: &DMatrix<f64>) -> Result<(DMatrix<f64>, usize)> {
 /// Orthonormal basis (as columns) of the null space of `m`.
 fn null_space(m: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     let cols = m.ncols();
-    let (sv, v_t, size) = scaled_svd(m)?;
+    let (sv, v_t, size) = padded_svd(m)?;
     let tol = DIRAC_RTOL * sv.max().max(1.0) * (size as f64);
     let idx: Vec<usize> = (0..sv.len()).filter(|&i| sv[i] <= tol).collect();
     let mut out = DMatrix::zeros(cols, idx.len());
@@ -350,14 +322,10 @@ impl DiracStructure {
             my.column_mut(j).copy_from(&out_col);
             mx.column_mut(j).copy_from(&in_col);
         }
-        let sv = my
-            .map(|v| if v.abs() < FLUSH_TO_ZERO { 0.0 } else { v })
-            .try_svd(false, false, f64::EPSILON, SVD_MAX_ITERATIONS)
-            .ok_or(Error::NoConvergence {
-                what: "singular value decomposition",
-                iterations: SVD_MAX_ITERATIONS,
-                t: 0.0,
-            })?
+        // singular values of M_y / max(1, max|M_y|): the rank tolerance below is relative to
+        // max(σ_max, 1), the same decision as on M_y itself (see `padded_svd`)
+        let sv = linalg::svd(&my, false, false, Scaling::UnitMax)?
+            .value
             .singular_values;
         let tol = DIRAC_RTOL * sv.max().max(1.0) * n as f64;
         let rank = sv.iter().filter(|&&s| s > tol).count();

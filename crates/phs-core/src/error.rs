@@ -167,6 +167,12 @@ pub enum Error {
         /// First index `i` with `v[i] <= v[i-1]`.
         index: usize,
     },
+    /// A collection (a matrix, a list of points) that must have at least one element has none.
+    #[error("`{name}` is empty")]
+    Empty {
+        /// Name of the empty collection.
+        name: &'static str,
+    },
 }
 
 /// Result alias with [`Error`] as the default error.

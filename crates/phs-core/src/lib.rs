@@ -5,6 +5,7 @@ mod constants;
 mod dirac;
 mod error;
 mod ledger;
+pub mod linalg;
 mod matrix;
 pub mod ode;
 mod phs;

@@ -3,6 +3,7 @@
 
 use nalgebra::DMatrix;
 
+use crate::linalg::{self, Scaling};
 use crate::{Error, Result};
 
 /// Relative tolerance for the structural checks of user matrices.
@@ -10,16 +11,6 @@ use crate::{Error, Result};
 /// A defect of a few ulps times the matrix scale is round-off from the user's
 /// own arithmetic (e.g. `B − Bᵀ` computed from a product), not a modelling error.
 pub const STRUCTURE_RTOL: f64 = 1e-12;
-
-/// Upper bound on the QR sweeps of the symmetric eigenvalue iteration (a guard against a
-/// non-terminating loop; a scaled symmetric matrix needs a few sweeps per eigenvalue).
-const EIGEN_MAX_ITERATIONS: usize = 10_000;
-
-/// Relative magnitude (after scaling the largest entry to 1) below which an entry is flushed
-/// to zero before the eigenvalue iteration: subnormals can turn its rotations into NaN, and
-/// such entries are far below `STRUCTURE_RTOL`. 1e-80 so that squares stay normal numbers
-/// (the SVD of `dirac.rs` panicked with a threshold of 1e-150; see its `FLUSH_TO_ZERO`).
-const FLUSH_TO_ZERO: f64 = 1e-80;
 
 /// `(A − Aᵀ)/2`, halving first so that no intermediate overflows.
 fn skew_half(a: &DMatrix<f64>) -> DMatrix<f64> {
@@ -199,26 +190,14 @@ impl Dissipation {
         // Halve before adding so that entries near f64::MAX do not overflow.
         let sym = &r * 0.5 + r.transpose() * 0.5;
         if sym.nrows() > 0 {
-            // Eigenvalues of sym/s (entries ≤ 1 in modulus: no overflow inside the QR
-            // iteration), compared with the tolerance divided by the same s.
-            // Subnormal entries (relative to 1) are flushed to zero: they are far below the
-            // tolerance and can turn the rotations of the QR iteration into NaN.
-            let scaled = sym.map(|v| {
-                let v = v / s;
-                if v.abs() < FLUSH_TO_ZERO { 0.0 } else { v }
-            });
-            let min_eig =
-                nalgebra::SymmetricEigen::try_new(scaled, f64::EPSILON, EIGEN_MAX_ITERATIONS)
-                    .ok_or(Error::NoConvergence {
-                        what: "symmetric eigenvalue decomposition",
-                        iterations: EIGEN_MAX_ITERATIONS,
-                        t: 0.0,
-                    })?
-                    .eigenvalues
-                    .min();
-            if min_eig < -STRUCTURE_RTOL * (sym.nrows() as f64) {
+            // Eigenvalues of the symmetric part, decomposed as sym / max(1, max|sym|) (entries
+            // ≤ 1: no overflow inside the QR iteration, subnormal entries flushed), compared
+            // with the tolerance relative to the same scale.
+            let eig = linalg::symmetric_eigen(&sym, Scaling::UnitMax)?;
+            let min_eig = eig.value.eigenvalues.min();
+            if min_eig * eig.scale < -STRUCTURE_RTOL * (sym.nrows() as f64) * s {
                 return Err(Error::NotPositiveSemiDefinite {
-                    min_eigenvalue: min_eig * s,
+                    min_eigenvalue: min_eig * eig.scale,
                 });
             }
         }

@@ -2,6 +2,7 @@
 //! stiffness regulation (5.14).
 
 use nalgebra::{DMatrix, DVector};
+use phs_core::linalg::{self, Scaling};
 
 use crate::error::{Error, Result, ensure_finite, ensure_finite_derived, ensure_positive};
 use crate::field::ControlPoint;
@@ -10,19 +11,6 @@ use crate::field::ControlPoint;
 /// singular value is `≤ KERNEL_RTOL · max(σ_max, 1)`; the same value as vsa-designs'
 /// `KERNEL_RTOL` (1e-10, far above the round-off of an `m × n` SVD with `n ≤ 10`).
 pub const KERNEL_RTOL: f64 = vsa_designs::KERNEL_RTOL;
-
-/// Upper bound on the QR sweeps of the SVD and eigen-decomposition of [`KernelSplit::new`]
-/// (nalgebra's defaults iterate without bound); `A` is a few rows, a few sweeps per value.
-const SPLIT_MAX_ITERATIONS: usize = 10_000;
-
-/// `max|A|` beyond `1e±150` makes [`KernelSplit::new`] decompose `A / max|A|` (entries squared
-/// inside the SVD would overflow or underflow).
-const SPLIT_RESCALE_ABOVE: f64 = 1e150;
-
-/// Entries below `SPLIT_FLUSH_RELATIVE · max|A|` are set to 0 before the SVD of
-/// [`KernelSplit::new`]: 70 orders below [`KERNEL_RTOL`], so no rank decision changes, while
-/// mixed with the large entries they underflow inside the sweeps and turn rotations into NaN.
-const SPLIT_FLUSH_RELATIVE: f64 = 1e-80;
 
 /// The force law `Ḟ = g_F(F_d, F) = k_F (F_d − F)`: first-order tracking of the desired output
 /// force with bandwidth `k_F` (1/s). The report leaves `g_F` open (section 5.1.2).
@@ -262,29 +250,26 @@ impl KernelSplit {
             });
         }
         // Row space of A (= D) from the thin SVD; ker A is its orthogonal complement, taken
-        // from the projector I − a²a²ᵀ whose eigenvalues are 0 or 1 (well separated).
-        // Entries beyond 1e±150 are decomposed as A / max|A| (singular values scaled back), and
+        // from the projector I − a²a²ᵀ whose eigenvalues are 0 or 1 (well separated). The
+        // workspace's bounded decompositions (`phs_core::linalg`, `Scaling::WhenExtreme`):
+        // entries beyond 2^±500 are decomposed as A / max|A| (singular values scaled back), and
         // entries 80 orders below the largest flushed to zero (far below the rank tolerance),
         // so that the rotations of the SVD stay finite; ordinary matrices are decomposed
         // unchanged.
-        let amax = a.amax();
-        let extreme = !(1.0 / SPLIT_RESCALE_ABOVE..=SPLIT_RESCALE_ABOVE).contains(&amax);
-        let tiny = |x: f64| x != 0.0 && x.abs() < amax * SPLIT_FLUSH_RELATIVE;
-        let (decomposed, scale) = if amax > 0.0 && (extreme || a.iter().any(|&x| tiny(x))) {
-            (a.map(|x| if tiny(x) { 0.0 } else { x / amax }), amax)
-        } else {
-            (a.clone(), 1.0)
+        let no_convergence = |what: &'static str| {
+            move |e: phs_core::Error| match e {
+                phs_core::Error::NoConvergence { .. } => Error::NoConvergence {
+                    what,
+                    t: f64::NAN,
+                    residual: f64::NAN,
+                },
+                other => Error::Phs(other),
+            }
         };
-        let svd = decomposed
-            .try_svd(false, true, f64::EPSILON, SPLIT_MAX_ITERATIONS)
-            .filter(|s| s.singular_values.iter().all(|x| x.is_finite()))
-            .ok_or(Error::NoConvergence {
-                what: "SVD of A (ker A ⊕ D)",
-                t: f64::NAN,
-                residual: f64::NAN,
-            })?;
-        let v_t = svd.v_t.as_ref().expect("v_t requested");
-        let singular_values = &svd.singular_values * scale;
+        let svd = linalg::svd(a, false, true, Scaling::WhenExtreme)
+            .map_err(no_convergence("SVD of A (ker A ⊕ D)"))?;
+        let singular_values = svd.singular_values();
+        let v_t = svd.value.v_t.as_ref().expect("v_t requested");
         let smax = singular_values.iter().fold(0.0_f64, |m, &x| m.max(x));
         let tol = KERNEL_RTOL * smax.max(1.0);
         let dcomp: Vec<DVector<f64>> = (0..singular_values.len())
@@ -295,12 +280,11 @@ impl KernelSplit {
         for d in &dcomp {
             projector -= d * d.transpose();
         }
-        let eig = nalgebra::SymmetricEigen::try_new(projector, f64::EPSILON, SPLIT_MAX_ITERATIONS)
-            .ok_or(Error::NoConvergence {
-                what: "eigen-decomposition of the projector onto ker A",
-                t: f64::NAN,
-                residual: f64::NAN,
-            })?;
+        let eig = linalg::symmetric_eigen(&projector, Scaling::WhenExtreme)
+            .map_err(no_convergence(
+                "eigen-decomposition of the projector onto ker A",
+            ))?
+            .value;
         let ker: Vec<DVector<f64>> = (0..n)
             .filter(|&i| eig.eigenvalues[i] > 0.5)
             .map(|i| eig.eigenvectors.column(i).into_owned())
