@@ -173,29 +173,139 @@ fn report_walker(gamma: f64) -> glc::Result<CompliantParams> {
 }
 
 /// Eigenvalues `[Re λ₁, Im λ₁, Re λ₂, Im λ₂]` of the secant (forward-difference) Jacobian of
-/// the stride map on `[θ, θ̇]` at the fixed point `z` of `w`: perturbations `h · (0.4, 0.8)`,
-/// the other section coordinates frozen, integration with [`run_opts`].
-fn secant_eigs(w: &CompliantWalker, z: &[f64], h: f64) -> glc::Result<[f64; 4]> {
-    let map = CompliantMap::full(w, run_opts());
-    let at = |zz: &[f64]| -> glc::Result<Vec<f64>> {
-        match glc::PoincareMap::apply(&map, zz, false)? {
-            glc::MapOutcome::Step { z, .. } => Ok(z),
-            glc::MapOutcome::Failed { mode } => {
-                Err(glc::Error::TrajectoryFailed { mode, t: f64::NAN })
-            }
-        }
-    };
-    let base = at(z)?;
+/// the stride map on `[θ, θ̇]` at the point `z` of `w`: perturbations `h · (0.4, 0.8)`, the
+/// other section coordinates frozen, integration with `opts`.
+fn secant_eigs(
+    w: &CompliantWalker,
+    z: &[f64],
+    h: f64,
+    opts: &CompliantOptions,
+) -> glc::Result<[f64; 4]> {
+    let map = CompliantMap::full(w, opts.clone());
+    let base = map_image(&map, z)?;
     let mut j = nalgebra::DMatrix::zeros(2, 2);
     for (c, scale) in [0.4, 0.8].into_iter().enumerate() {
         let mut zp = z.to_vec();
         zp[c] += h * scale;
-        let out = at(&zp)?;
+        let out = map_image(&map, &zp)?;
         for r in 0..2 {
             j[(r, c)] = (out[r] - base[r]) / (h * scale);
         }
     }
     Ok(eig_pair(&j))
+}
+
+/// The image of `z` under `map`; a fall is an error.
+fn map_image(map: &impl glc::PoincareMap, z: &[f64]) -> glc::Result<Vec<f64>> {
+    match map.apply(z, false)? {
+        glc::MapOutcome::Step { z, .. } => Ok(z),
+        glc::MapOutcome::Failed { mode } => Err(glc::Error::TrajectoryFailed { mode, t: f64::NAN }),
+    }
+}
+
+/// Integrator options of the BDF reading of Table 2.1: the report's method (backward
+/// differentiation, §2.2.1) at its tolerance rtol = atol = 1e-10 (§2.2.2).
+fn bdf_opts() -> CompliantOptions {
+    CompliantOptions::new(1e-10, 1e-10, Method::Bdf).expect("valid")
+}
+
+/// The BDF reading of Table 2.1 at one slope.
+struct BdfReading {
+    /// ‖S(z*) − z*‖∞ of the BDF map at the Radau5 fixed point z*.
+    residual: f64,
+    /// Multipliers of the full section map by central differences ([`SectionCoords::fd_steps`]).
+    full: Vec<nalgebra::Complex<f64>>,
+    /// Secant eigenvalues of the `[θ, θ̇]` map per perturbation size (as [`secant_eigs`]).
+    secant: Vec<[f64; 4]>,
+}
+
+/// The BDF reading at the fixed point `z` of `w` (Radau5 at 1e-12; the BDF map moves it by
+/// its residual, of the order of the BDF map's own noise): central-difference multipliers of
+/// the full map and secant eigenvalues of the `[θ, θ̇]` map at the perturbation sizes `hs`,
+/// every stride integrated with [`bdf_opts`]. (A fixed point of the BDF map itself is not
+/// sought: it lies within the map's noise of `z`, and at γ = 0.018 the cycle is unstable, so a
+/// walk cannot settle on it.)
+fn bdf_reading(w: &CompliantWalker, z: &[f64], hs: &[f64]) -> glc::Result<BdfReading> {
+    let map = CompliantMap::full(w, bdf_opts());
+    let next = map_image(&map, z)?;
+    let residual = next
+        .iter()
+        .zip(z)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    let jac = glc::PoincareMap::jacobian_fd(&map, z, glc::FD_STEP)?;
+    let secant = hs
+        .iter()
+        .map(|&h| secant_eigs(w, z, h, &bdf_opts()))
+        .collect::<glc::Result<_>>()?;
+    Ok(BdfReading {
+        residual,
+        full: glc::sorted_eigenvalues(&jac),
+        secant,
+    })
+}
+
+/// Claims of a secant reading of Table 2.1 (one per perturbation size in `hs`; `per_h[i][s]`:
+/// eigenvalues at perturbation `hs[i]` and slope `slopes[s]`), with `integration` describing
+/// the integrator in the claim text and `tag` the id infix, and the table
+/// `compliant_table_2_1_{tag}` of `[h, γ, eigenvalues]`, pushed to `part`.
+fn secant_claims(
+    part: &mut ChapterPart,
+    tag: &str,
+    integration: &str,
+    (hs, slopes): (&[f64], &[f64]),
+    per_h: &[Vec<[f64; 4]>],
+    cause: &dyn Fn() -> Cause,
+) {
+    let mut rows = Vec::new();
+    for (h, per) in hs.iter().zip(per_h) {
+        let mut passed = 0;
+        let mut cells = Vec::new();
+        for (g, v) in slopes.iter().zip(per) {
+            let k = TABLE_SLOPES
+                .iter()
+                .position(|s| s == g)
+                .expect("table slope");
+            for j in 0..2 {
+                let (re, im) = (v[2 * j], v[2 * j + 1]);
+                passed += usize::from(
+                    (re - TABLE_EIGS[k][j]).abs() <= TABLE_TOL && im.abs() <= TABLE_TOL,
+                );
+            }
+            cells.push(format!(
+                "γ = {g}: {}, {}",
+                fmt_c(nalgebra::Complex::new(v[0], v[1])),
+                fmt_c(nalgebra::Complex::new(v[2], v[3]))
+            ));
+            rows.push(vec![*h, *g, v[0], v[1], v[2], v[3]]);
+        }
+        part.claims.push(
+            Claim::statement(
+                format!("ch2.compliant_table_2_1.{tag}_h_{h:.0e}"),
+                2,
+                "§2.2.2, Table 2.1",
+                format!(
+                    "Table 2.1 read as the eigenvalues of a secant Jacobian: forward differences \
+                     of the stride map on [θ, θ̇] with perturbations {h:.0e} · (0.4 rad, 0.8 \
+                     rad/s), the other section coordinates at the cycle's, {integration}"
+                ),
+                Criterion::fraction(
+                    "table entries reproduced to the printed four decimals (real part within \
+                     5e-5, imaginary part below 5e-5)",
+                    passed,
+                    2 * slopes.len(),
+                    1.0,
+                ),
+            )
+            .because(cause())
+            .note(format!("Secant eigenvalues: {}.", cells.join("; "))),
+        );
+    }
+    part.tables.push(DataTable::new(
+        format!("compliant_table_2_1_{tag}"),
+        &["h", "gamma", "eig1_re", "eig1_im", "eig2_re", "eig2_im"],
+        rows,
+    ));
 }
 
 /// The multipliers of the period-two gait near the unstable period-one cycle `c` of `w` (the
@@ -852,14 +962,15 @@ fn table_2_1(ctx: &Ctx) -> Result<ChapterPart> {
                  2 × 2 block on [θ, θ̇] with the other coordinates frozen is listed too (not \
                  multipliers of the gait: freezing the contact state and φ̇ while θ, θ̇ move is \
                  not an invariant reduction). Thirteen charts, sections and grounds are tested in \
-                 ch2.compliant_table_2_1_hypotheses and the secant Jacobians here; none gives the \
+                 ch2.compliant_table_2_1_hypotheses and the secant and BDF readings here; none gives the \
                  printed real pairs with λ₂ ≈ −0.0007 (docs/errata/compliant-walker.md)."
         .to_string();
     let unexplained = || {
         Cause::unexplained(
             "the full section map and thirteen charts, sections and grounds \
              (ch2.compliant_table_2_1_hypotheses), secant Jacobians of the [θ, θ̇] map at \
-             h = 10⁻²…10⁻⁶ at the report's tolerance 10⁻¹⁰, the rigid-contact walker; none \
+             h = 10⁻²…10⁻⁶ at the report's tolerance 10⁻¹⁰ (Radau5 and BDF), the full map's \
+             central-difference multipliers with BDF at 10⁻¹⁰, the rigid-contact walker; none \
              reproduces the printed pairs",
         )
     };
@@ -1047,61 +1158,102 @@ fn table_2_1(ctx: &Ctx) -> Result<ChapterPart> {
             slopes
                 .iter()
                 .zip(&cycles)
-                .map(|(_, (w, c, _))| secant_eigs(w, &c.fixed_point.z, h))
+                .map(|(_, (w, c, _))| secant_eigs(w, &c.fixed_point.z, h, &run_opts()))
                 .collect()
         })
         .collect();
     let secant: Vec<Vec<[f64; 4]>> = secant.into_iter().collect::<glc::Result<_>>().map_err(&e)?;
-    let mut secant_rows = Vec::new();
-    for (h, per) in hs.iter().zip(&secant) {
-        let mut passed = 0;
-        let mut cells = Vec::new();
-        for (g, v) in slopes.iter().zip(per) {
-            let k = TABLE_SLOPES
-                .iter()
-                .position(|s| s == g)
-                .expect("table slope");
-            for j in 0..2 {
-                let (re, im) = (v[2 * j], v[2 * j + 1]);
-                passed += usize::from(
-                    (re - TABLE_EIGS[k][j]).abs() <= TABLE_TOL && im.abs() <= TABLE_TOL,
-                );
-            }
-            cells.push(format!(
-                "γ = {g}: {}, {}",
-                fmt_c(nalgebra::Complex::new(v[0], v[1])),
-                fmt_c(nalgebra::Complex::new(v[2], v[3]))
-            ));
-            secant_rows.push(vec![*h, *g, v[0], v[1], v[2], v[3]]);
+    secant_claims(
+        &mut part,
+        "secant",
+        "integration at the report's tolerance 10⁻¹⁰ (Radau5)",
+        (&hs, &slopes),
+        &secant,
+        &unexplained,
+    );
+
+    // the BDF reading: the report's integration method at its tolerance, difference Jacobians
+    // (central differences of the full map, secants of the
+    // [θ, θ̇] map)
+    let bdf: Vec<glc::Result<BdfReading>> = cycles
+        .par_iter()
+        .map(|(w, c, _)| bdf_reading(w, &c.fixed_point.z, &hs))
+        .collect();
+    let bdf: Vec<BdfReading> = bdf.into_iter().collect::<glc::Result<_>>().map_err(&e)?;
+    let mut bdf_rows = Vec::new();
+    let mut passed = 0;
+    let mut cells = Vec::new();
+    for (g, b) in slopes.iter().zip(&bdf) {
+        let k = TABLE_SLOPES
+            .iter()
+            .position(|s| s == g)
+            .expect("table slope");
+        for j in 0..2 {
+            passed += usize::from(
+                (b.full[j].re - TABLE_EIGS[k][j]).abs() <= TABLE_TOL
+                    && b.full[j].im.abs() <= TABLE_TOL,
+            );
         }
-        part.claims.push(
-            Claim::statement(
-                format!("ch2.compliant_table_2_1.secant_h_{h:.0e}"),
-                2,
-                "§2.2.2, Table 2.1",
-                format!(
-                    "Table 2.1 read as the eigenvalues of a secant Jacobian: forward differences \
-                     of the stride map on [θ, θ̇] with perturbations {h:.0e} · (0.4 rad, 0.8 \
-                     rad/s), the other section coordinates at the cycle's, integration at the \
-                     report's tolerance 10⁻¹⁰"
-                ),
-                Criterion::fraction(
-                    "table entries reproduced to the printed four decimals (real part within \
-                     5e-5, imaginary part below 5e-5)",
-                    passed,
-                    2 * slopes.len(),
-                    1.0,
-                ),
-            )
-            .because(unexplained())
-            .note(format!("Secant eigenvalues: {}.", cells.join("; "))),
-        );
+        cells.push(format!(
+            "γ = {g}: {} (BDF residual ‖S(z*) − z*‖∞ {:.1e})",
+            b.full
+                .iter()
+                .take(3)
+                .map(|z| fmt_c(*z))
+                .collect::<Vec<_>>()
+                .join(", "),
+            b.residual
+        ));
+        bdf_rows.push(vec![
+            *g,
+            b.residual,
+            b.full[0].re,
+            b.full[0].im,
+            b.full[1].re,
+            b.full[1].im,
+        ]);
     }
+    part.claims.push(
+        Claim::statement(
+            "ch2.compliant_table_2_1.bdf_full_map",
+            2,
+            "§2.2.2, Table 2.1",
+            "Table 2.1 read as the gait's multipliers computed as the report did: BDF integration \
+             at rtol = atol = 10⁻¹⁰ and a central-difference Jacobian of the full section map at \
+             the fixed point (the two multipliers of largest modulus)",
+            Criterion::fraction(
+                "table entries reproduced to the printed four decimals (real part within 5e-5, \
+                 imaginary part below 5e-5)",
+                passed,
+                2 * slopes.len(),
+                1.0,
+            ),
+        )
+        .because(unexplained())
+        .note(format!(
+            "BDF multipliers (three largest): {}. The differences are taken at the Radau5 fixed \
+             point z*, which the BDF map moves by the residual shown (its noise level).",
+            cells.join("; ")
+        )),
+    );
     part.tables.push(DataTable::new(
-        "compliant_table_2_1_secant",
-        &["h", "gamma", "eig1_re", "eig1_im", "eig2_re", "eig2_im"],
-        secant_rows,
+        "compliant_table_2_1_bdf",
+        &[
+            "gamma", "residual", "eig1_re", "eig1_im", "eig2_re", "eig2_im",
+        ],
+        bdf_rows,
     ));
+    let bdf_secant: Vec<Vec<[f64; 4]>> = (0..hs.len())
+        .map(|i| bdf.iter().map(|b| b.secant[i]).collect())
+        .collect();
+    secant_claims(
+        &mut part,
+        "bdf_secant",
+        "BDF integration at the report's tolerance 10⁻¹⁰",
+        (&hs, &slopes),
+        &bdf_secant,
+        &unexplained,
+    );
 
     // the period-two reading of the row at γ = 0.018: the two-step map of the period-two gait
     if let Some(k18) = slopes.iter().position(|g| *g == 0.018) {
