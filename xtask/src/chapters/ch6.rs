@@ -16,6 +16,7 @@
 //! Modelling choices: `docs/models/zmp.md`; errata: `docs/errata/screw-zmp.md`.
 
 use nalgebra::{DMatrix, DVector, Matrix3, Point3, Vector3};
+use phs_core::rng::SeededRng;
 use screw_zmp::{
     CentroidalMotion, GroundPlane, Line, Pitch, PointContact, PolygonLocation, STANDARD_GRAVITY,
     Screw, SupportPolygon, UnitAxis, Wrench, ZmpConstruction, ZmpOptions, center_of_pressure,
@@ -106,16 +107,15 @@ fn lib_err(id: &'static str) -> impl Fn(screw_zmp::Error) -> HarnessError {
     move |e| HarnessError::experiment(id, e)
 }
 
-/// Deterministic uniform numbers (xorshift64*), for the random cases.
-struct Uniform(u64);
+/// Deterministic random geometry for the random cases, drawn from the workspace generator
+/// ([`SeededRng`], seeded by the case's label).
+struct Uniform(SeededRng);
 impl Uniform {
+    fn seeded(seed: u64) -> Self {
+        Self(SeededRng::new(seed))
+    }
     fn unit(&mut self) -> f64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        (x.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+        self.0.uniform()
     }
     fn range(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * self.unit()
@@ -254,7 +254,7 @@ fn fig_6_2(ctx: &Ctx) -> Result<ChapterPart> {
     // the screw does not depend on the frame: re-express in random frames and compare
     // |F|, the moment along the axis, λ and the axis (as a line) with those of frame A
     let frames = ctx.pick(50, 200);
-    let mut rng = Uniform(0x0006_0002);
+    let mut rng = Uniform::seeded(0x0006_0002);
     let mut worst_frame = 0.0_f64;
     for _ in 0..frames {
         let x_ba = nalgebra::Isometry3::new(rng.vec(2.0), rng.vec(3.0));
@@ -564,7 +564,7 @@ struct Sec64 {
 
 #[allow(clippy::too_many_lines)]
 fn sec_6_4_cases(cases: usize) -> LibResult<Sec64> {
-    let mut rng = Uniform(0x0006_0004);
+    let mut rng = Uniform::seeded(0x0006_0004);
     let mut st = [RuleStats::new(); 6];
     let (mut dec1_unique, mut dec2_unique) = ((0, 0), (0, 0));
     let (mut conv1, mut conv2, mut reduces) = ((0, 0), (0, 0), (0, 0));
@@ -787,7 +787,7 @@ const LIMIT_TOL: f64 = 1e-6;
 /// parallel axes monotonically and match them at the largest R; the cases; the largest
 /// deviation at each R).
 fn dec1_limit_cases(cases: usize) -> LibResult<(usize, usize, [f64; 4])> {
-    let mut rng = Uniform(0x0006_0041);
+    let mut rng = Uniform::seeded(0x0006_0041);
     let mut worst = [0.0_f64; 4];
     let mut passed = 0;
     for _ in 0..cases {
@@ -1527,7 +1527,7 @@ fn eq_6_19(ctx: &Ctx) -> Result<ChapterPart> {
     let id = "ch6.eq_6_19_agreement";
     let err = lib_err(id);
     let cases = ctx.pick(500, 20_000);
-    let mut rng = Uniform(0x0619_0619);
+    let mut rng = Uniform::seeded(0x0619_0619);
     let o = ZmpOptions::default();
     let (mut geo, mut exp, mut shift, mut motion) = (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
     let mut n_ok = Counts::default();
@@ -2010,7 +2010,7 @@ fn sec_6_2_disturbance(ctx: &Ctx) -> Result<ChapterPart> {
     let analytic = PUSH_HEIGHT * PUSH_FORCE / (PUSH_MASS * STANDARD_GRAVITY);
     // the rigid body in contact: group-1 ZMP with the disturbance = CoP of the contact forces
     let cases = ctx.pick(200, 5000);
-    let mut rng = Uniform(0x0062_d157);
+    let mut rng = Uniform::seeded(0x0062_d157);
     let mut worst = 0.0_f64;
     let mut same = 0usize;
     let o = ZmpOptions::default();
@@ -2275,7 +2275,7 @@ fn foot_rotation_cases(cases: usize, foot: &[Point3<f64>; 4]) -> LibResult<([usi
     let plane = GroundPlane::horizontal();
     let poly = SupportPolygon::new(foot, plane, 1e-9)?;
     let corners: Vec<(f64, f64)> = foot.iter().map(|p| (p.x, p.y)).collect();
-    let mut rng = Uniform(0x0006_0203);
+    let mut rng = Uniform::seeded(0x0006_0203);
     let mut counts = [0usize; 4];
     let mut worst_inside = 0.0_f64;
     for _ in 0..cases {
@@ -2346,7 +2346,7 @@ fn sec_6_2_polygon(ctx: &Ctx) -> Result<ChapterPart> {
     ];
     let poly = SupportPolygon::new(&foot, plane, 1e-9).map_err(&err)?;
     let loads = ctx.pick(50, 400);
-    let mut rng = Uniform(0x0006_0202);
+    let mut rng = Uniform::seeded(0x0006_0202);
     let mut on_edge = 0usize;
     for k in 0..loads {
         let x = if k % 2 == 0 { 0.15 } else { -0.1 };

@@ -2,6 +2,7 @@
 //! Figure 4.2 assembled from MTFs and junctions, against the matrix form (4.4).
 
 use nalgebra::DMatrix;
+use phs_core::rng::SeededRng;
 use phs_core::{Causality, DiracStructure, Orientation, vsa_from_elements, vsa_hybrid};
 
 use super::Experiment;
@@ -27,24 +28,12 @@ const POWER_BOUND: f64 = 1e-12;
 /// round-off on ≤ 10×10 matrices, 1e-10.
 const MATRIX_BOUND: f64 = 1e-10;
 
-/// Deterministic uniform numbers in [−2, 2) (SplitMix64), for the configurations.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
-    }
-}
-
 fn fig_4_2(ctx: &Ctx) -> Result<ChapterPart> {
     let id = "ch4.fig_4_2_power_continuity";
     let err = |e: phs_core::Error| HarnessError::experiment(id, e);
     let samples = ctx.pick(40, 400);
-    let mut rng = Rng(0x4_2);
+    // uniform entries in [−2, 2) from the workspace generator
+    let mut rng = SeededRng::new(0x4_2);
     let mut rows = Vec::with_capacity(samples);
     let (mut worst_power, mut worst_matrix) = (0.0_f64, 0.0_f64);
     let mut all_same = true;
@@ -52,8 +41,8 @@ fn fig_4_2(ctx: &Ctx) -> Result<ChapterPart> {
         // (m springs, n internal DOF) as in the report's designs: vsaUT (1, 2),
         // AwAS (1, 2), antagonistic (2, 2), VSJ (1, 1) and larger ones.
         let (m, n) = [(1, 2), (2, 2), (1, 1), (3, 2), (2, 3)][k % 5];
-        let a = DMatrix::from_fn(m, n, |_, _| rng.next());
-        let b = DMatrix::from_fn(m, 1, |_, _| rng.next());
+        let a = DMatrix::from_fn(m, n, |_, _| rng.uniform_in(-2.0, 2.0));
+        let b = DMatrix::from_fn(m, 1, |_, _| rng.uniform_in(-2.0, 2.0));
         let composed = vsa_from_elements(&a, &b).map_err(err)?;
         let hybrid = vsa_hybrid(&a, &b).map_err(err)?;
         let p = composed.max_power_residual(20, k as u64);
