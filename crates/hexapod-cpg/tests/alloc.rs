@@ -1,6 +1,8 @@
 //! No heap allocation in the hot loop: the right-hand sides of the hexapod (every concept,
-//! both oscillator models), of a bare [`Multibody`] and the articulated-body algorithm run in
-//! caller-owned workspaces, grown once by a warm-up evaluation. Counted with dhat's global allocator in testing mode (a
+//! both oscillator models), of a bare [`Multibody`], the articulated-body algorithm and the
+//! joint-space `*_with` methods (mass matrix, inverse dynamics, accelerations, Jacobian) run
+//! in caller-owned workspaces, grown once by a warm-up evaluation; a run with the fixed-step
+//! Rosenbrock-W integrator allocates per recorded sample, not per step. Counted with dhat's global allocator in testing mode (a
 //! hand-written counting allocator needs `unsafe`, which the workspace forbids); dhat allows
 //! one profiler at a time, hence one check in this file. The file runs without the libtest
 //! harness (`harness = false` in Cargo.toml): dhat counts the allocations of every thread, and
@@ -8,10 +10,10 @@
 //! test thread runs, which made the count racy.
 
 use hexapod_cpg::{
-    Base, Body, CpgCommand, CpgParams, Gait, Hexapod, HexapodParams, HipMap, JointKind,
-    JointSpring, LegConcept, Multibody, OscillatorModel, RigidInertia,
+    Base, Body, CpgCommand, CpgParams, Expressed, Gait, Hexapod, HexapodParams, HipMap, Integrator,
+    JointKind, JointSpring, LegConcept, Multibody, OscillatorModel, RigidInertia, RunOptions,
 };
-use nalgebra::{Isometry3, Matrix3, Unit, Vector3, Vector6};
+use nalgebra::{DMatrix, Isometry3, Matrix3, Matrix6xX, Point3, Unit, Vector3, Vector6};
 use phs_core::ode::OdeSystem;
 
 #[global_allocator]
@@ -93,6 +95,40 @@ fn hot_loop_does_not_allocate() {
     }
     let mut wsm = mb.workspace();
     mb.rhs(0.0, &xm, &mut dxm, &mut wsm).unwrap();
+    let mut mass = DMatrix::zeros(nv, nv);
+    let mut jac = Matrix6xX::zeros(nv);
+    let mut tau_out = vec![0.0; nv];
+    let tau_gen = vec![0.05; nv];
+    let joint_space = |wsm: &mut hexapod_cpg::DynamicsWorkspace,
+                       mass: &mut DMatrix<f64>,
+                       jac: &mut Matrix6xX<f64>,
+                       tau_out: &mut [f64],
+                       acc: &mut [f64],
+                       xm: &[f64]| {
+        let (pos, vel) = xm.split_at(nq);
+        mb.mass_matrix_with(wsm, pos, mass).unwrap();
+        mb.inverse_dynamics_with(wsm, pos, vel, &tau_gen, &f_ext, tau_out)
+            .unwrap();
+        mb.accelerations_with(wsm, pos, vel, &tau_gen, &f_ext, acc)
+            .unwrap();
+        mb.jacobian_with(
+            wsm,
+            pos,
+            n,
+            &Point3::new(0.0, 0.0, -0.1),
+            Expressed::Body,
+            jac,
+        )
+        .unwrap();
+        mass.sum() + tau_out.iter().sum::<f64>() + acc.iter().sum::<f64>() + jac.sum()
+    };
+    joint_space(&mut wsm, &mut mass, &mut jac, &mut tau_out, &mut acc, &xm);
+    let ros2 = |step: f64| RunOptions {
+        duration: 0.2,
+        settle: 0.1,
+        integrator: Integrator::LinearlyImplicit { step },
+        ..RunOptions::default()
+    };
 
     let _profiler = dhat::Profiler::builder().testing().build();
     let before = dhat::HeapStats::get();
@@ -111,13 +147,31 @@ fn hot_loop_does_not_allocate() {
         mb.rhs(t, &xm, &mut dxm, &mut wsm).unwrap();
         mb.forward_dynamics_with(&mut wsm, &kin, &xm[..nq], &xm[nq..], &tau, &f_ext, &mut acc);
         checksum += dxm.iter().sum::<f64>() + acc.iter().sum::<f64>();
+        checksum += joint_space(&mut wsm, &mut mass, &mut jac, &mut tau_out, &mut acc, &xm);
     }
-    let after = dhat::HeapStats::get();
+    let counted = dhat::HeapStats::get();
     assert!(checksum.is_finite());
-    let allocations = after.total_blocks - before.total_blocks;
+    let allocations = counted.total_blocks - before.total_blocks;
     assert_eq!(
         allocations, 0,
         "{allocations} heap allocations in {EVALUATIONS} rounds of right-hand sides"
+    );
+    // the same 40 samples with 200 and with 800 steps: the steps must not allocate (a
+    // per-step allocation would add ≥ 600 blocks; the samples' own allocations differ only
+    // by whether a sample has feet in contact)
+    let hex = &systems[0].0;
+    let coarse = hex.run(&ros2(1e-3)).unwrap();
+    let mid = dhat::HeapStats::get();
+    let fine = hex.run(&ros2(2.5e-4)).unwrap();
+    let after = dhat::HeapStats::get();
+    assert_eq!((coarse.stats.steps, fine.stats.steps), (200, 800));
+    let (n_coarse, n_fine) = (
+        mid.total_blocks - counted.total_blocks,
+        after.total_blocks - mid.total_blocks,
+    );
+    assert!(
+        n_fine.abs_diff(n_coarse) <= 2 * coarse.samples.len() as u64,
+        "a ROS2 run allocated {n_coarse} blocks with 200 steps, {n_fine} with 800"
     );
     // the counter does count: one boxed value is one block
     let boxed = std::hint::black_box(Box::new(checksum));
