@@ -459,7 +459,7 @@ impl BasinGrid {
 /// # Errors
 /// [`Error::InvalidRange`] for fewer than 2 points per axis, an axis out of range, a
 /// non-finite or empty deviation range, or more than [`MAX_BASIN_CELLS`] cells;
-/// [`Error::OutOfRange`] for a bad `convergence_tol`; [`Error::InvalidCount`] if
+/// [`Error::OutOfRange`] for a bad `convergence_tol`; [`Error::DimensionMismatch`] if
 /// `center.len() != map.dim()`; integrator errors.
 pub fn basin_of_attraction<M: PoincareMap + ?Sized>(
     map: &M,
@@ -518,7 +518,7 @@ pub const MAX_BASIN_CELLS: usize = 100_000_000;
 ///
 /// # Errors
 /// [`Error::NonPositive`] for bad `s_max`, `tol`; [`Error::OutOfRange`] for a bad
-/// `convergence_tol`; [`Error::InvalidCount`] if `center` or `direction` does not have
+/// `convergence_tol`; [`Error::DimensionMismatch`] if `center` or `direction` does not have
 /// `map.dim()` entries (a short direction was silently truncated); integrator errors.
 pub fn largest_disturbance<M: PoincareMap + ?Sized>(
     map: &M,

@@ -106,8 +106,9 @@ pub enum Error {
         /// Largest admissible count.
         max: usize,
     },
-    /// A matrix or vector argument has the wrong dimension (a non-square Jacobian, a label or
-    /// scale list of the wrong length).
+    /// A matrix or vector argument has the wrong dimension: a state, seed, guess, centre or
+    /// direction whose length is not the model's dimension, a non-square Jacobian, a label or
+    /// scale list of the wrong length.
     #[error("{what}: expected {expected}, found {found}")]
     DimensionMismatch {
         /// What was measured.
@@ -138,17 +139,15 @@ pub(crate) fn ensure_positive(name: &'static str, value: f64) -> Result<f64> {
 }
 
 /// Checks that a slice the caller passed has the length the model needs: a mismatch is an
-/// [`Error::InvalidCount`] with `min = max = expected` (as for the sizes of a
-/// [`crate::PassiveLti`]).
-pub(crate) fn ensure_len(name: &'static str, got: usize, expected: usize) -> Result<()> {
-    if got == expected {
+/// [`Error::DimensionMismatch`] (`expected` the model's, `found` the caller's length).
+pub(crate) fn ensure_len(what: &'static str, found: usize, expected: usize) -> Result<()> {
+    if found == expected {
         Ok(())
     } else {
-        Err(Error::InvalidCount {
-            name,
-            count: got,
-            min: expected,
-            max: expected,
+        Err(Error::DimensionMismatch {
+            what,
+            expected,
+            found,
         })
     }
 }

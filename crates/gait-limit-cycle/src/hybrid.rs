@@ -211,7 +211,7 @@ impl StrideOutcome {
 /// [`Error::Ode`] for integrator failures (a non-finite `x0`, a non-finite right-hand side,
 /// guard or state, the step budget); [`Error::Grazing`] if the reset guard is crossed
 /// tangentially while sensitivities are requested; [`Error::NonFinite`] if the reset map
-/// gives a non-finite state or sensitivity; [`Error::InvalidCount`] if
+/// gives a non-finite state or sensitivity; [`Error::DimensionMismatch`] if
 /// `x0.len() != sys.dim()`.
 pub fn simulate_stride<H: HybridSystem + ?Sized>(
     sys: &H,
@@ -342,7 +342,8 @@ pub const MAX_TRAJECTORY_SAMPLES: usize = 1_000_000;
 ///
 /// # Errors
 /// As [`simulate_stride`]; [`Error::NonPositive`] for `dt ≤ 0`; [`Error::InvalidCount`] if
-/// `t_max/dt` exceeds [`MAX_TRAJECTORY_SAMPLES`] or `x0.len() != sys.dim()`.
+/// `t_max/dt` exceeds [`MAX_TRAJECTORY_SAMPLES`]; [`Error::DimensionMismatch`] if
+/// `x0.len() != sys.dim()`.
 pub fn stride_trajectory<H: HybridSystem + ?Sized>(
     sys: &H,
     x0: &[f64],

@@ -405,19 +405,16 @@ pub(crate) fn inf_norm_diff(a: &[f64], b: &[f64]) -> f64 {
 /// if the stride from the seed fails; [`Error::NoConvergence`] (also for a residual that is
 /// NaN); [`Error::Singular`] if `DS − I` is singular (a fold); [`Error::NonFinite`] for a
 /// non-finite Jacobian at the converged point; [`Error::DimensionMismatch`] if the map's
-/// [`PoincareMap::coordinates`] do not match its dimension; integrator errors (a non-finite
-/// seed is [`Error::Ode`]).
-///
-/// # Panics
-/// If `seed.len() != map.dim()`.
-#[track_caller]
+/// [`PoincareMap::coordinates`] do not match its dimension, or if `seed.len() != map.dim()`
+/// (`expected` the map's dimension, `found` the seed's length); integrator errors (a
+/// non-finite seed is [`Error::Ode`]).
 pub fn find_fixed_point<M: PoincareMap + ?Sized>(
     map: &M,
     seed: &[f64],
     opts: &FixedPointOptions,
 ) -> Result<FixedPoint> {
     let r = map.dim();
-    assert_eq!(seed.len(), r, "seed has wrong dimension");
+    crate::error::ensure_len("seed (length)", seed.len(), r)?;
     ensure_positive("tol", opts.tol)?;
     let mut z = seed.to_vec();
     for _ in 0..opts.pre_iterations {

@@ -5,9 +5,10 @@
 //!   panicked ("capacity overflow") and 2·10⁹ aborted the process before the first stride.
 //! * Compliant strides with the *default* `CompliantOptions` (Radau5, its step budget) from
 //!   perturbed starts: each case returns a step, a typed failure or a typed error.
-//! * A state, guess, centre or direction of the wrong length is `Error::InvalidCount` with
-//!   `min = max =` the model's dimension (a short `largest_disturbance` direction was silently
-//!   truncated; the others were `assert!` panics).
+//! * A state, seed, guess, centre or direction of the wrong length is
+//!   `Error::DimensionMismatch` with `expected` the model's dimension and `found` the length
+//!   given (a short `largest_disturbance` direction was silently truncated; the others,
+//!   `find_fixed_point`'s seed among them, were `assert!` panics).
 
 use gait_limit_cycle::compliant::{
     CompliantMap, CompliantOptions, CompliantOutcome, CompliantParams, CompliantWalker,
@@ -32,9 +33,9 @@ fn config(cases: u32) -> ProptestConfig {
     }
 }
 
-fn invalid_count(e: &Error, what: &str, len: usize, dim: usize) -> bool {
-    matches!(e, Error::InvalidCount { name, count, min, max }
-        if *name == what && *count == len && *min == dim && *max == dim)
+fn dimension_mismatch(e: &Error, name: &str, len: usize, dim: usize) -> bool {
+    matches!(e, Error::DimensionMismatch { what, expected, found }
+        if *what == name && *found == len && *expected == dim)
 }
 
 const GAMMA: f64 = 0.009;
@@ -65,7 +66,7 @@ fn a_walk_of_any_length_allocates_only_what_it_walks() {
     short.x.pop();
     let e = w.stride(&short, &opts).unwrap_err();
     assert!(
-        invalid_count(&e, "start state (length)", short.x.len(), start.x.len()),
+        dimension_mismatch(&e, "start state (length)", short.x.len(), start.x.len()),
         "{e:?}"
     );
 }
@@ -80,35 +81,43 @@ fn wrong_lengths_are_typed_errors() {
     for len in [0, r - 1, r + 1] {
         let v = vec![0.0; len];
         let e = largest_disturbance(&map, &seed, &v, 0.1, 4, 1e-3, &criterion).unwrap_err();
-        assert!(invalid_count(&e, "direction (length)", len, r), "{e:?}");
+        assert!(
+            dimension_mismatch(&e, "direction (length)", len, r),
+            "{e:?}"
+        );
         let e = largest_disturbance(&map, &v, &seed, 0.1, 4, 1e-3, &criterion).unwrap_err();
-        assert!(invalid_count(&e, "center (length)", len, r), "{e:?}");
+        assert!(dimension_mismatch(&e, "center (length)", len, r), "{e:?}");
         let grid = BasinGrid {
             axes: [0, 1],
             ranges: [[-0.01, 0.01], [-0.01, 0.01]],
             counts: [2, 2],
         };
         let e = basin_of_attraction(&map, &v, &grid, &criterion, &|| ()).unwrap_err();
-        assert!(invalid_count(&e, "center (length)", len, r), "{e:?}");
+        assert!(dimension_mismatch(&e, "center (length)", len, r), "{e:?}");
+        let e = find_fixed_point(&map, &v, &FixedPointOptions::default()).unwrap_err();
+        assert!(dimension_mismatch(&e, "seed (length)", len, r), "{e:?}");
     }
     let n = rw.dim();
     for len in [0, n - 1, n + 1] {
         let x = vec![0.1; len];
         let e = simulate_stride(&rw, &x, false, &StrideOptions::default()).unwrap_err();
-        assert!(invalid_count(&e, "x0 (length)", len, n), "{e:?}");
+        assert!(dimension_mismatch(&e, "x0 (length)", len, n), "{e:?}");
         let e = stride_trajectory(&rw, &x, 0.01, &StrideOptions::default()).unwrap_err();
-        assert!(invalid_count(&e, "x0 (length)", len, n), "{e:?}");
+        assert!(dimension_mismatch(&e, "x0 (length)", len, n), "{e:?}");
     }
     let vdp = VanDerPol::new(1.0, 1.0).unwrap();
     let sec = Section::coordinate(2, 1, 0.0, Direction::Falling);
     let opts = CycleOptions::default();
     for len in [0, 1, 3] {
         let e = find_limit_cycle(&vdp, &vec![0.1; len], &sec, &opts).unwrap_err();
-        assert!(invalid_count(&e, "x_guess (length)", len, 2), "{e:?}");
+        assert!(dimension_mismatch(&e, "x_guess (length)", len, 2), "{e:?}");
     }
     let bad_section = Section::coordinate(3, 1, 0.0, Direction::Falling);
     let e = find_limit_cycle(&vdp, &[0.1, 0.0], &bad_section, &opts).unwrap_err();
-    assert!(invalid_count(&e, "section normal (length)", 3, 2), "{e:?}");
+    assert!(
+        dimension_mismatch(&e, "section normal (length)", 3, 2),
+        "{e:?}"
+    );
     let cycle = find_limit_cycle(&vdp, &[0.1, 0.0], &sec, &opts).unwrap();
     let e = cycle_extremes(&vdp, &cycle, 2, &opts.solver).unwrap_err();
     assert!(

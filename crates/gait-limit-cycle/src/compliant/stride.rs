@@ -379,7 +379,7 @@ impl CompliantWalker {
     ///
     /// # Errors
     /// Integrator errors; [`crate::Error::Singular`] for an event crossed tangentially (zero
-    /// crossing speed: no saltation matrix); [`crate::Error::InvalidCount`] if
+    /// crossing speed: no saltation matrix); [`crate::Error::DimensionMismatch`] if
     /// `start.x.len() != DIM`.
     pub fn stride_with_sensitivity(
         &self,
