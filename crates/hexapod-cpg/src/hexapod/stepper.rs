@@ -199,11 +199,16 @@ impl Hexapod {
                 body: b,
                 phi,
                 c,
-                k_height: Vector3::new(
-                    -cp.friction * cp.stiffness * v.x / s,
-                    -cp.friction * cp.stiffness * v.y / s,
-                    cp.stiffness,
-                ),
+                // s = 0 only for an underflowing v_s (then the friction is 0)
+                k_height: if s > 0.0 {
+                    Vector3::new(
+                        -cp.friction * cp.stiffness * v.x / s,
+                        -cp.friction * cp.stiffness * v.y / s,
+                        cp.stiffness,
+                    )
+                } else {
+                    Vector3::new(0.0, 0.0, cp.stiffness)
+                },
             });
         }
         self.mb
@@ -211,7 +216,8 @@ impl Hexapod {
     }
 
     /// One stage's mechanical increment `(k_q, k_v)` for the right-hand side `(r_q, r_v)` in
-    /// `sc.r_q`, `sc.r_v` (see the module documentation), into `kq`, `kv`.
+    /// `sc.r_q`, `sc.r_v` (see the module documentation), into `sc.k1q`, `sc.k1v` (`sc.k2q`,
+    /// `sc.k2v` for the `second` stage).
     fn w_solve(&self, gh: f64, sc: &mut StepScratch, second: bool) {
         let jv = self.mb.joint_velocity_offset();
         let kin = &sc.ws.kin;
