@@ -47,7 +47,7 @@ fn robertson_matches_the_published_reference() {
 /// (measured 3.6e-7).
 #[test]
 fn van_der_pol_mu_1000_matches_test_set_reference() {
-    const VDP_REF: [f64; 2] = [1.706_167_732_170_469, -0.892_809_701_024_812_5e-3];
+    const VDP_REF: [f64; 2] = VanDerPol::TEST_SET_MU_1000_AT_2000;
     const VDP_REL: f64 = 1e-5;
     let opts = SolverOptions::new(1e-9, 1e-9)
         .unwrap()

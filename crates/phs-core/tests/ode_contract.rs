@@ -107,7 +107,7 @@ fn per_component_atol_controls_each_component() {
         rates: vec![1.0, 5.0],
     };
     let x0 = [1.0, 1e-9];
-    let exact = sys.exact(2.0, &x0);
+    let exact = sys.exact(2.0, &x0).unwrap();
     let rel_err = |opts: &SolverOptions| {
         let sol = solve(Method::Dopri5, &sys, 0.0, &x0, 2.0, &NoEvents, opts).unwrap();
         (sol.last_state()[1] - exact[1]).abs() / exact[1]
@@ -416,4 +416,27 @@ fn recoverable_errors_reject_the_step_and_retry() {
         "{:?}",
         run(false)
     );
+}
+
+/// The shared test models' exact solutions: the harmonic oscillator at ω = 0 is the free
+/// motion (its limit), and a start of the wrong length for the linear decay is a typed error.
+#[test]
+fn test_model_exact_solutions_at_their_edges() {
+    use phs_core::ode::test_models::{Harmonic, LinearDecay};
+    let free = Harmonic { omega: 0.0 }.exact(2.0, [1.0, 0.5]);
+    assert_eq!(free, [2.0, 0.5]);
+    // ω → 0: the oscillator's solution tends to the free motion (x0 + v0 t to O(ω² t²))
+    let slow = Harmonic { omega: 1e-6 }.exact(2.0, [1.0, 0.5]);
+    assert!((slow[0] - 2.0).abs() < 1e-11 && (slow[1] - 0.5).abs() < 1e-11);
+    let decay = LinearDecay {
+        rates: vec![1.0, 2.0],
+    };
+    assert!(matches!(
+        decay.exact(1.0, &[1.0]),
+        Err(phs_core::Error::DimensionMismatch {
+            expected: 2,
+            got: 1,
+            ..
+        })
+    ));
 }

@@ -26,9 +26,8 @@ const RELAXATION_END_TOL: f64 = 1e-9;
 // the shared model `test_models::VanDerPol` (analytic Jacobian) and the same with a
 // finite-difference Jacobian.
 
-/// Test Set for IVP Solvers (Univ. Bari, release 2.4, problem VDPOL, μ = 1000): reference
-/// solution at t = 2000.
-const VDP_REF: [f64; 2] = [1.706_167_732_170_469, -0.892_809_701_024_812_5e-3];
+/// Test Set for IVP Solvers (problem VDPOL, μ = 1000): reference solution at t = 2000.
+const VDP_REF: [f64; 2] = VanDerPol::TEST_SET_MU_1000_AT_2000;
 
 #[test]
 fn van_der_pol_mu_1000_matches_test_set_reference() {

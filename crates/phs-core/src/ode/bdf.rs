@@ -8,8 +8,8 @@ use super::events::EventTracker;
 use super::linalg::DenseLu;
 use super::{
     EventFunctions, EventHit, MAX_NONFINITE_RETRIES, NoEvents, OdeSystem, SolverOptions,
-    SolverStats, StepOutcome, Stepper, assert_in_last_step, begin_attempt, check_finite_state,
-    check_len, check_start, checked_t_end, initial_step,
+    SolverStats, StepOutcome, Stepper, assert_in_last_step, begin_attempt, check_construction,
+    check_finite_state, check_len, check_start, checked_t_end, initial_step, stepper_common,
 };
 
 /// Highest order.
@@ -136,19 +136,6 @@ pub struct Bdf<S: OdeSystem, E = NoEvents> {
     stats: SolverStats,
 }
 
-impl<S: OdeSystem, E> std::fmt::Debug for Bdf<S, E> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Bdf")
-            .field("t", &self.t)
-            .field("t_end", &self.t_end)
-            .field("x", &self.x)
-            .field("h", &self.h)
-            .field("order", &self.order)
-            .field("stats", &self.stats)
-            .finish_non_exhaustive()
-    }
-}
-
 /// RMS norm of `v / scale`.
 fn rms(v: &[f64], scale: &[f64]) -> f64 {
     if v.is_empty() {
@@ -177,24 +164,17 @@ fn compute_r(order: usize, factor: f64, out: &mut [f64]) {
     }
 }
 
-impl<S: OdeSystem, E: EventFunctions> Bdf<S, E> {
+stepper_common!(
+    Bdf,
+    debug: [order],
     /// Create a stepper at `(t0, x0)` integrating towards `t_end > t0` (s), with a fresh
     /// workspace of the model.
     ///
     /// # Errors
     /// As [`Radau5::new`](super::Radau5::new).
-    pub fn new(
-        sys: S,
-        events: E,
-        t0: f64,
-        x0: &[f64],
-        t_end: f64,
-        opts: &SolverOptions,
-    ) -> Result<Self, S::Error> {
-        let ws = sys.workspace();
-        Self::with_workspace(sys, ws, events, t0, x0, t_end, opts)
-    }
+);
 
+impl<S: OdeSystem, E: EventFunctions> Bdf<S, E> {
     /// As [`Bdf::new`] with a caller-provided workspace.
     ///
     /// # Errors
@@ -209,9 +189,7 @@ impl<S: OdeSystem, E: EventFunctions> Bdf<S, E> {
         opts: &SolverOptions,
     ) -> Result<Self, S::Error> {
         let n = sys.dim();
-        check_len("x0", x0.len(), n)?;
-        opts.validate()?;
-        check_start(t0, x0, t_end)?;
+        check_construction(n, t0, x0, t_end, opts)?;
         let atol = opts.atol_components(n)?;
         let rtol = opts.tolerances.rtol;
         let z = || vec![0.0; n];
@@ -255,26 +233,6 @@ impl<S: OdeSystem, E: EventFunctions> Bdf<S, E> {
         };
         s.restart_history(opts.h_initial)?;
         Ok(s.tracker.init(s.t, &s.x, &mut s.stats).map(|()| s)?)
-    }
-
-    /// The system.
-    pub fn system(&self) -> &S {
-        &self.sys
-    }
-
-    /// Mutable access to the system; call [`Stepper::reset`] afterwards.
-    pub fn system_mut(&mut self) -> &mut S {
-        &mut self.sys
-    }
-
-    /// The event functions.
-    pub fn events(&self) -> &E {
-        self.tracker.events()
-    }
-
-    /// The model's workspace, for reuse by another solve.
-    pub fn into_workspace(self) -> S::Workspace {
-        self.ws
     }
 
     /// Current order (1–5).

@@ -3,8 +3,9 @@
 use super::events::EventTracker;
 use super::{
     EventFunctions, EventHit, MAX_NONFINITE_RETRIES, NoEvents, OdeSystem, SolverOptions,
-    SolverStats, StepOutcome, Stepper, assert_in_last_step, begin_attempt, check_finite_state,
-    check_len, check_start, checked_t_end, error_norm, initial_step,
+    SolverStats, StepOutcome, Stepper, assert_in_last_step, begin_attempt, check_construction,
+    check_finite_state, check_len, check_start, checked_t_end, error_norm, initial_step,
+    stepper_common,
 };
 use crate::Error;
 
@@ -109,19 +110,9 @@ pub struct Dopri5<S: OdeSystem, E = NoEvents> {
     stats: SolverStats,
 }
 
-impl<S: OdeSystem, E> std::fmt::Debug for Dopri5<S, E> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Dopri5")
-            .field("t", &self.t)
-            .field("t_end", &self.t_end)
-            .field("x", &self.x)
-            .field("h", &self.h)
-            .field("stats", &self.stats)
-            .finish_non_exhaustive()
-    }
-}
-
-impl<S: OdeSystem, E: EventFunctions> Dopri5<S, E> {
+stepper_common!(
+    Dopri5,
+    debug: [],
     /// Create a stepper at `(t0, x0)` integrating towards `t_end > t0` (s), with a fresh
     /// workspace of the model ([`OdeSystem::workspace`]).
     ///
@@ -130,18 +121,9 @@ impl<S: OdeSystem, E: EventFunctions> Dopri5<S, E> {
     /// `x0.len() != sys.dim()` or the `atol_vector` length differs; [`Error::NonFinite`] for
     /// non-finite `t0`, `t_end` or `x0`; [`Error::NonPositive`] if `t_end ≤ t0`;
     /// [`Error::NonFiniteState`] if `f(t0, x0)` is not finite; the model's errors.
-    pub fn new(
-        sys: S,
-        events: E,
-        t0: f64,
-        x0: &[f64],
-        t_end: f64,
-        opts: &SolverOptions,
-    ) -> Result<Self, S::Error> {
-        let ws = sys.workspace();
-        Self::with_workspace(sys, ws, events, t0, x0, t_end, opts)
-    }
+);
 
+impl<S: OdeSystem, E: EventFunctions> Dopri5<S, E> {
     /// As [`Dopri5::new`] with a caller-provided workspace (e.g. one recovered with
     /// [`Dopri5::into_workspace`] from an earlier solve).
     ///
@@ -157,9 +139,7 @@ impl<S: OdeSystem, E: EventFunctions> Dopri5<S, E> {
         opts: &SolverOptions,
     ) -> Result<Self, S::Error> {
         let n = sys.dim();
-        check_len("x0", x0.len(), n)?;
-        opts.validate()?;
-        check_start(t0, x0, t_end)?;
+        check_construction(n, t0, x0, t_end, opts)?;
         let atol = opts.atol_components(n)?;
         let z = || vec![0.0; n];
         let mut s = Self {
@@ -190,27 +170,6 @@ impl<S: OdeSystem, E: EventFunctions> Dopri5<S, E> {
         };
         s.restart()?;
         Ok(s)
-    }
-
-    /// The system.
-    pub fn system(&self) -> &S {
-        &self.sys
-    }
-
-    /// Mutable access to the system (e.g. to switch the mode of a hybrid model); call
-    /// [`Stepper::reset`] afterwards so that the step history is discarded.
-    pub fn system_mut(&mut self) -> &mut S {
-        &mut self.sys
-    }
-
-    /// The event functions.
-    pub fn events(&self) -> &E {
-        self.tracker.events()
-    }
-
-    /// The model's workspace, for reuse by another solve.
-    pub fn into_workspace(self) -> S::Workspace {
-        self.ws
     }
 
     /// Re-initialise history at the current (t, x).

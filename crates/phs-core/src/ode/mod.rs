@@ -368,6 +368,79 @@ pub fn finite_difference_jacobian<S: OdeSystem + ?Sized>(
     Ok(())
 }
 
+/// The constructor `new`, the accessors (`system`, `system_mut`, `events`, `into_workspace`)
+/// and the `Debug` impl that every stepper has in the same form. A stepper type has the fields
+/// `sys`, `ws`, `tracker` (an [`EventTracker`](events::EventTracker)), `t`, `t_end`, `x`, `h`,
+/// `stats`, and defines `with_workspace` itself; `extra` names further fields for `Debug`.
+/// The doc comment given is `new`'s.
+macro_rules! stepper_common {
+    ($ty:ident, debug: [$($extra:ident),*], $(#[$new_doc:meta])*) => {
+        impl<S: OdeSystem, E> std::fmt::Debug for $ty<S, E> {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.debug_struct(stringify!($ty))
+                    .field("t", &self.t)
+                    .field("t_end", &self.t_end)
+                    .field("x", &self.x)
+                    .field("h", &self.h)
+                    $(.field(stringify!($extra), &self.$extra))*
+                    .field("stats", &self.stats)
+                    .finish_non_exhaustive()
+            }
+        }
+
+        impl<S: OdeSystem, E: EventFunctions> $ty<S, E> {
+            $(#[$new_doc])*
+            pub fn new(
+                sys: S,
+                events: E,
+                t0: f64,
+                x0: &[f64],
+                t_end: f64,
+                opts: &SolverOptions,
+            ) -> Result<Self, S::Error> {
+                let ws = sys.workspace();
+                Self::with_workspace(sys, ws, events, t0, x0, t_end, opts)
+            }
+
+            /// The system.
+            pub fn system(&self) -> &S {
+                &self.sys
+            }
+
+            /// Mutable access to the system (e.g. to switch the mode of a hybrid model); call
+            /// [`Stepper::reset`] afterwards so that the step history is discarded.
+            pub fn system_mut(&mut self) -> &mut S {
+                &mut self.sys
+            }
+
+            /// The event functions.
+            pub fn events(&self) -> &E {
+                self.tracker.events()
+            }
+
+            /// The model's workspace, for reuse by another solve.
+            pub fn into_workspace(self) -> S::Workspace {
+                self.ws
+            }
+        }
+    };
+}
+pub(crate) use stepper_common;
+
+/// The checks every stepper makes on construction: `x0` of length `n`, valid options, finite
+/// `t0`, `t_end` and `x0` with `t_end > t0`.
+pub(crate) fn check_construction(
+    n: usize,
+    t0: f64,
+    x0: &[f64],
+    t_end: f64,
+    opts: &SolverOptions,
+) -> Result<()> {
+    check_len("x0", x0.len(), n)?;
+    opts.validate()?;
+    check_start(t0, x0, t_end)
+}
+
 /// [`Error::DimensionMismatch`] unless `got == expected`.
 pub(crate) fn check_len(name: &'static str, got: usize, expected: usize) -> Result<()> {
     if got == expected {

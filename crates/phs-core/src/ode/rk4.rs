@@ -4,7 +4,8 @@
 use super::events::EventTracker;
 use super::{
     EventFunctions, EventHit, NoEvents, OdeSystem, SolverOptions, SolverStats, StepOutcome,
-    Stepper, assert_in_last_step, check_finite_state, check_len, check_start, checked_t_end,
+    Stepper, assert_in_last_step, check_construction, check_finite_state, check_len, check_start,
+    checked_t_end, stepper_common,
 };
 use crate::Error;
 
@@ -65,19 +66,9 @@ pub struct Rk4<S: OdeSystem, E = NoEvents> {
     stats: SolverStats,
 }
 
-impl<S: OdeSystem, E> std::fmt::Debug for Rk4<S, E> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Rk4")
-            .field("t", &self.t)
-            .field("t_end", &self.t_end)
-            .field("x", &self.x)
-            .field("h", &self.h)
-            .field("stats", &self.stats)
-            .finish_non_exhaustive()
-    }
-}
-
-impl<S: OdeSystem, E: EventFunctions> Rk4<S, E> {
+stepper_common!(
+    Rk4,
+    debug: [],
     /// Create a stepper at `(t0, x0)` integrating towards `t_end > t0` (s) with the step
     /// `opts.fixed_step`, with a fresh workspace of the model.
     ///
@@ -86,18 +77,9 @@ impl<S: OdeSystem, E: EventFunctions> Rk4<S, E> {
     /// [`Error::DimensionMismatch`] if `x0.len() != sys.dim()`; [`Error::NonFinite`] for
     /// non-finite `t0`, `t_end` or `x0`; [`Error::NonPositive`] if `t_end ≤ t0`;
     /// [`Error::NonFiniteState`] if `f(t0, x0)` is not finite; the model's errors.
-    pub fn new(
-        sys: S,
-        events: E,
-        t0: f64,
-        x0: &[f64],
-        t_end: f64,
-        opts: &SolverOptions,
-    ) -> Result<Self, S::Error> {
-        let ws = sys.workspace();
-        Self::with_workspace(sys, ws, events, t0, x0, t_end, opts)
-    }
+);
 
+impl<S: OdeSystem, E: EventFunctions> Rk4<S, E> {
     /// As [`Rk4::new`] with a caller-provided workspace.
     ///
     /// # Errors
@@ -112,8 +94,7 @@ impl<S: OdeSystem, E: EventFunctions> Rk4<S, E> {
         opts: &SolverOptions,
     ) -> Result<Self, S::Error> {
         let n = sys.dim();
-        check_len("x0", x0.len(), n)?;
-        opts.validate()?;
+        check_construction(n, t0, x0, t_end, opts)?;
         let Some(h) = opts.fixed_step else {
             return Err(Error::MissingOption {
                 name: "fixed_step",
@@ -121,7 +102,6 @@ impl<S: OdeSystem, E: EventFunctions> Rk4<S, E> {
             }
             .into());
         };
-        check_start(t0, x0, t_end)?;
         let z = || vec![0.0; n];
         let mut s = Self {
             sys,
@@ -146,26 +126,6 @@ impl<S: OdeSystem, E: EventFunctions> Rk4<S, E> {
         };
         s.restart()?;
         Ok(s)
-    }
-
-    /// The system.
-    pub fn system(&self) -> &S {
-        &self.sys
-    }
-
-    /// Mutable access to the system; call [`Stepper::reset`] afterwards.
-    pub fn system_mut(&mut self) -> &mut S {
-        &mut self.sys
-    }
-
-    /// The event functions.
-    pub fn events(&self) -> &E {
-        self.tracker.events()
-    }
-
-    /// The model's workspace, for reuse by another solve.
-    pub fn into_workspace(self) -> S::Workspace {
-        self.ws
     }
 
     fn restart(&mut self) -> Result<(), S::Error> {

@@ -41,7 +41,12 @@ impl Harmonic {
     /// let x = h.exact(std::f64::consts::PI, [1.0, 0.0]);   // one full period
     /// approx::assert_abs_diff_eq!(x[0], 1.0, epsilon = 1e-12);
     /// ```
+    ///
+    /// At `ω = 0` it is the free motion `[x0 + v0 t, v0]` (the limit ω → 0).
     pub fn exact(&self, t: f64, [x0, v0]: [f64; 2]) -> [f64; 2] {
+        if self.omega == 0.0 {
+            return [x0 + v0 * t, v0];
+        }
         let (s, c) = (self.omega * t).sin_cos();
         [x0 * c + v0 / self.omega * s, -x0 * self.omega * s + v0 * c]
     }
@@ -154,6 +159,14 @@ pub struct VanDerPol {
     pub mu: f64,
 }
 
+impl VanDerPol {
+    /// The reference solution at `t = 2000` from `x(0) = [2, 0]` for `μ = 1000`: problem VDPOL
+    /// of the Test Set for IVP Solvers (Mazzia & Magherini, Univ. Bari, release 2.4), the
+    /// unscaled form `ẍ − μ(1 − x²)ẋ + x = 0` used here.
+    pub const TEST_SET_MU_1000_AT_2000: [f64; 2] =
+        [1.706_167_732_170_469, -0.892_809_701_024_812_5e-3];
+}
+
 impl OdeSystem for VanDerPol {
     type Workspace = ();
     type Error = Error;
@@ -225,12 +238,17 @@ pub struct LinearDecay {
 
 impl LinearDecay {
     /// The exact state at time `t` (s) from `x0` at `t = 0`.
-    pub fn exact(&self, t: f64, x0: &[f64]) -> Vec<f64> {
-        self.rates
+    ///
+    /// # Errors
+    /// [`Error::DimensionMismatch`] unless `x0` has one entry per rate.
+    pub fn exact(&self, t: f64, x0: &[f64]) -> Result<Vec<f64>> {
+        super::check_len("x0", x0.len(), self.rates.len())?;
+        Ok(self
+            .rates
             .iter()
             .zip(x0)
             .map(|(l, x)| x * (-l * t).exp())
-            .collect()
+            .collect())
     }
 }
 
