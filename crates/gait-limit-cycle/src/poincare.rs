@@ -532,8 +532,91 @@ pub enum Periodicity {
     },
 }
 
-/// Iterate `map` `transient` times from `z0`, then record `record` iterates and detect the
-/// smallest period `p ≤ max_period` with `‖z_{k+p} − z_k‖∞ ≤ tol` for all recorded k.
+/// A walk on a stride map: the iterates `S(z₀), S²(z₀), …` as an iterator of map outcomes.
+///
+/// Each item is one stride: `Ok(MapOutcome::Step { .. })` (no Jacobian), or the
+/// `Ok(MapOutcome::Failed { .. })` of the stride that failed, or the error of the stride that
+/// could not be integrated; the walk ends after a failure or an error. It is unbounded
+/// otherwise: bound it with [`Iterator::take`].
+///
+/// ```
+/// use gait_limit_cycle::{MapOutcome, SimplestWalker, StrideMap, StrideOptions, Walk};
+/// let w = SimplestWalker::garcia_1998(0.009)?;
+/// let map = StrideMap::new(w, StrideOptions::default());
+/// let strides: Vec<MapOutcome> = Walk::new(&map, &w.seed()).take(3).collect::<Result<_, _>>()?;
+/// assert_eq!(strides.len(), 3);
+/// # Ok::<(), gait_limit_cycle::Error>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct Walk<'a, M: ?Sized> {
+    map: &'a M,
+    z: Vec<f64>,
+    ended: bool,
+}
+
+impl<'a, M: PoincareMap + ?Sized> Walk<'a, M> {
+    /// A walk on `map` from the section point `z0`.
+    pub fn new(map: &'a M, z0: &[f64]) -> Self {
+        Self {
+            map,
+            z: z0.to_vec(),
+            ended: false,
+        }
+    }
+
+    /// The section point the next stride starts from.
+    pub fn position(&self) -> &[f64] {
+        &self.z
+    }
+}
+
+impl<M: PoincareMap + ?Sized> Iterator for Walk<'_, M> {
+    type Item = Result<MapOutcome>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.ended {
+            return None;
+        }
+        let out = self.map.apply(&self.z, false);
+        match &out {
+            Ok(MapOutcome::Step { z, .. }) => self.z.clone_from(z),
+            Ok(MapOutcome::Failed { .. }) | Err(_) => self.ended = true,
+        }
+        Some(out)
+    }
+}
+
+/// Options of [`detect_period`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct PeriodOptions {
+    /// Map iterations before recording, default 60 (a deviation along a multiplier of modulus
+    /// 0.8 shrinks by 0.8⁶⁰ ≈ 1.5e-6, to about the default `tol`).
+    pub transient: usize,
+    /// Iterates recorded after the transient, default 8 (each period up to `max_period` is
+    /// then checked on at least `record − max_period` pairs).
+    pub record: usize,
+    /// Largest period looked for, default 4.
+    pub max_period: usize,
+    /// Distance `‖z_{k+p} − z_k‖∞` below which recorded iterates count as equal, default
+    /// 1e-6 (model units; above the integration noise of the walkers' maps, ≈ 1e-7).
+    pub tol: f64,
+}
+
+impl Default for PeriodOptions {
+    fn default() -> Self {
+        Self {
+            transient: 60,
+            record: 8,
+            max_period: 4,
+            tol: 1e-6,
+        }
+    }
+}
+
+/// Iterate `map` `opts.transient` times from `z0` (a [`Walk`]), then record `opts.record`
+/// iterates and detect the smallest period `p ≤ opts.max_period` with
+/// `‖z_{k+p} − z_k‖∞ ≤ opts.tol` for all recorded k.
 ///
 /// # Errors
 /// [`Error::NonFinite`] / [`Error::OutOfRange`] for a `tol` that is not finite and ≥ 0;
@@ -541,11 +624,14 @@ pub enum Periodicity {
 pub fn detect_period<M: PoincareMap + ?Sized>(
     map: &M,
     z0: &[f64],
-    transient: usize,
-    record: usize,
-    max_period: usize,
-    tol: f64,
+    opts: &PeriodOptions,
 ) -> Result<Periodicity> {
+    let PeriodOptions {
+        transient,
+        record,
+        max_period,
+        tol,
+    } = *opts;
     ensure_finite("tol", tol)?;
     if tol < 0.0 {
         return Err(Error::OutOfRange {
@@ -561,17 +647,14 @@ pub fn detect_period<M: PoincareMap + ?Sized>(
         min: 0,
         max: usize::MAX,
     })?;
-    let mut z = z0.to_vec();
     // grows with the iterates actually recorded (`with_capacity(record)` aborted on
     // `record = usize::MAX` before the first stride)
     let mut pts = Vec::new();
-    for k in 0..total {
-        match map.apply(&z, false)? {
-            MapOutcome::Step { z: n, .. } => z = n,
+    for (k, out) in Walk::new(map, z0).take(total).enumerate() {
+        match out? {
+            MapOutcome::Step { z, .. } if k >= transient => pts.push(z),
+            MapOutcome::Step { .. } => {}
             MapOutcome::Failed { mode } => return Ok(Periodicity::Failed { steps: k, mode }),
-        }
-        if k >= transient {
-            pts.push(z.clone());
         }
     }
     for p in 1..=max_period.min(pts.len().saturating_sub(1)) {

@@ -1,8 +1,8 @@
 //! Continuation, period doubling, basins and step-down on the simplest walker (quick sizes).
 
 use gait_limit_cycle::{
-    BasinCriterion, BasinGrid, BifurcationKind, ContinuationOptions, Periodicity, SimplestWalker,
-    StrideMap, StrideOptions, basin_of_attraction, continue_branch, detect_period,
+    BasinCriterion, BasinGrid, BifurcationKind, ContinuationOptions, PeriodOptions, Periodicity,
+    SimplestWalker, StrideMap, StrideOptions, basin_of_attraction, continue_branch, detect_period,
     largest_disturbance, step_down_robustness,
 };
 
@@ -32,7 +32,18 @@ fn period_doubling_is_detected_and_period_two_follows() {
     // Just above the flip the attractor has period 2.
     let m = map_at(g_pd + 3e-4).unwrap();
     let last = &b.points.iter().find(|p| p.parameter > g_pd).unwrap().z;
-    match detect_period(&m, last, 300, 16, 8, 1e-7).unwrap() {
+    match detect_period(
+        &m,
+        last,
+        &PeriodOptions {
+            transient: 300,
+            record: 16,
+            max_period: 8,
+            tol: 1e-7,
+        },
+    )
+    .unwrap()
+    {
         Periodicity::Period { p, .. } => assert_eq!(p, 2),
         other => panic!("expected period 2: {other:?}"),
     }
@@ -127,4 +138,37 @@ fn basin_is_identical_for_any_thread_count() {
             .install(|| basin_of_attraction(&map, &z, &grid, &crit, &|| {}).unwrap())
     };
     assert_eq!(run(1), run(3));
+}
+
+/// A `Walk` yields exactly the iterates of the map (bitwise: the same strides), and ends after
+/// the stride that fails.
+#[test]
+fn walk_yields_the_map_iterates_and_ends_at_a_failure() {
+    use gait_limit_cycle::{MapOutcome, PoincareMap, Walk};
+    let w = SimplestWalker::garcia_1998(0.009).unwrap();
+    let map = StrideMap::new(&w, StrideOptions::default());
+    let mut z = vec![0.2005, -0.1998];
+    for out in Walk::new(&map, &z.clone()).take(5) {
+        let MapOutcome::Step { z: next, .. } = map.apply(&z, false).unwrap() else {
+            panic!("stride from the near-cycle start failed")
+        };
+        match out.unwrap() {
+            MapOutcome::Step { z: got, .. } => assert_eq!(got, next),
+            other => panic!("expected a step: {other:?}"),
+        }
+        z = next;
+    }
+    // far off the cycle the walker falls: one Failed item, then the walk is over
+    let mut walk = Walk::new(&map, &[0.21, -0.2]);
+    let items: Vec<MapOutcome> = walk.by_ref().take(50).collect::<Result<_, _>>().unwrap();
+    assert!(
+        matches!(items.last(), Some(MapOutcome::Failed { .. })),
+        "{items:?}"
+    );
+    assert!(
+        items[..items.len() - 1]
+            .iter()
+            .all(|o| matches!(o, MapOutcome::Step { .. }))
+    );
+    assert!(walk.next().is_none());
 }

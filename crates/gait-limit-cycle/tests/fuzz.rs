@@ -15,12 +15,12 @@ use gait_limit_cycle::{
     Adaptation, Autonomous, BasinCriterion, BasinGrid, CompassParams, CompassWalker,
     ContinuationOptions, CycleOptions, Direction, Error, FixedPointOptions, HybridSystem, Iterated,
     JacobianMethod, Lienard, LienardDomain, LurieOscillator, MapOutcome, OscillatorParams,
-    PassiveLti, Periodicity, PoincareMap, Rayleigh, Result, Section, SectionChart, SimplestWalker,
-    StrideMap, StrideOptions, StrideOutcome, VanDerPol, basin_cell, basin_of_attraction,
-    bifurcation_diagram, central_difference_jacobian, check_lienard, continue_branch,
-    detect_period, find_fixed_point, find_limit_cycle, largest_disturbance, min_strike_angle,
-    rayleigh_to_van_der_pol_residual, saltation, simulate_stride, sorted_eigenvalues,
-    step_down_robustness, stride_trajectory,
+    PassiveLti, PeriodOptions, Periodicity, PoincareMap, Rayleigh, Result, Section, SectionChart,
+    SimplestWalker, StrideMap, StrideOptions, StrideOutcome, VanDerPol, basin_cell,
+    basin_of_attraction, bifurcation_diagram, central_difference_jacobian, check_lienard,
+    continue_branch, detect_period, find_fixed_point, find_limit_cycle, largest_disturbance,
+    min_strike_angle, rayleigh_to_van_der_pol_residual, saltation, simulate_stride,
+    sorted_eigenvalues, step_down_robustness, stride_trajectory,
 };
 use nalgebra::{DMatrix, DVector};
 use phs_core::STANDARD_GRAVITY;
@@ -281,12 +281,14 @@ proptest! {
         let r = m.dim();
         if let Ok(fp) = find_fixed_point(&m, &seed[..r], &opts) { check_fixed_point(&fp)?; }
         if let Ok(j) = m.jacobian_fd(&seed[..r], rel_step) { prop_assert!(finite_m(&j)); }
-        let per = detect_period(&q, &seed[..1], transient.min(50), record, max_period, ptol);
+        let po = PeriodOptions { transient: transient.min(50), record, max_period, tol: ptol };
+        let per = detect_period(&q, &seed[..1], &po);
         if let Ok(Periodicity::Period { p, points }) = per {
             prop_assert!(p >= 1 && points.iter().all(|z| finite(z)));
         }
         // transient + record overflowing usize is a typed error, not a panic
-        prop_assert!(detect_period(&q, &seed[..1], usize::MAX, 1, 1, 1e-9).is_err());
+        let huge = PeriodOptions { transient: usize::MAX, record: 1, max_period: 1, tol: 1e-9 };
+        prop_assert!(detect_period(&q, &seed[..1], &huge).is_err());
         let crit = BasinCriterion { steps: record, convergence_tol: conv };
         if let Ok(c) = basin_cell(&q, &seed[..1], &[0.5], &crit) {
             prop_assert!(c.steps <= record);

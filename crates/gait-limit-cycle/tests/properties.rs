@@ -3,8 +3,8 @@
 
 use gait_limit_cycle::{
     BifurcationKind, CompassParams, CompassWalker, ContinuationOptions, HybridSystem, Iterated,
-    MapOutcome, Periodicity, PoincareMap, Result, SimplestWalker, StrideOptions, StrideOutcome,
-    continue_branch, detect_period, saltation, simulate_stride,
+    MapOutcome, PeriodOptions, Periodicity, PoincareMap, Result, SimplestWalker, StrideOptions,
+    StrideOutcome, continue_branch, detect_period, saltation, simulate_stride,
 };
 use nalgebra::DMatrix;
 use phs_core::STANDARD_GRAVITY;
@@ -147,7 +147,18 @@ fn continuation_detects_flip_and_fold() {
 #[test]
 fn period_two_is_detected_and_iterated_map_has_it_as_fixed_point() {
     let m = Logistic(3.2);
-    match detect_period(&m, &[0.3], 500, 20, 8, 1e-10).unwrap() {
+    match detect_period(
+        &m,
+        &[0.3],
+        &PeriodOptions {
+            transient: 500,
+            record: 20,
+            max_period: 8,
+            tol: 1e-10,
+        },
+    )
+    .unwrap()
+    {
         Periodicity::Period { p, points } => {
             assert_eq!(p, 2);
             // analytic 2-cycle of the logistic map

@@ -1559,11 +1559,13 @@ fn attractor(w: &CompliantWalker, c: &CompliantCycle) -> glc::Result<(usize, Vec
     let map = CompliantMap::full(w, run_opts());
     let mut z0 = c.fixed_point.z.clone();
     z0[0] += 1e-4;
-    Ok(match detect_period(&map, &z0, 60, 8, 4, 1e-6)? {
-        Periodicity::Period { p, points } => (p, points),
-        Periodicity::Aperiodic { points } => (0, points),
-        Periodicity::Failed { .. } => (0, Vec::new()),
-    })
+    Ok(
+        match detect_period(&map, &z0, &glc::PeriodOptions::default())? {
+            Periodicity::Period { p, points } => (p, points),
+            Periodicity::Aperiodic { points } => (0, points),
+            Periodicity::Failed { .. } => (0, Vec::new()),
+        },
+    )
 }
 
 struct SlopeResult {
