@@ -18,12 +18,14 @@
 //! ```
 
 mod dynamics;
+mod gait;
 mod model;
 mod params;
 mod section;
 mod sensitivity;
 mod stride;
 
+pub use gait::{CompliantGait, GaitOptions, LegState, SectionState};
 pub use model::{
     CompliantWalker, ContactSetup, DIM, FootState, I_DELTA, I_DLEG, I_DN, I_WN, I_WT, NQ,
 };
