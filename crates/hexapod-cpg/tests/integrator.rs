@@ -167,3 +167,50 @@ fn bad_steps_are_typed_errors() {
         );
     }
 }
+
+/// In flight (the first 10 ms: the feet start 1 mm above the ground and touch down after
+/// about 14 ms) the motion is smooth and ROS2 must show its order: halving the step from
+/// 0.25 ms divides the error of the body velocity and of the legs' internal motion by about 4
+/// (measured 4.1, 4.8); 3 leaves room for round-off of the references. (From 1 ms the ratios
+/// are 2.5 and 3.3: γh against the stiff servo and decoupler modes is not yet small.)
+const FLIGHT_ORDER_RATIO_MIN: f64 = 3.0;
+
+#[test]
+fn second_order_in_flight() {
+    let hex = hexapod(LegConcept::Insect);
+    let flight = RunOptions {
+        duration: 0.01,
+        settle: 0.005,
+        ..RunOptions::default()
+    };
+    let last = |r: RunResult| r.samples.last().cloned().unwrap();
+    let reference = last(
+        hex.run(&RunOptions {
+            rtol: 1e-12,
+            atol: 1e-14,
+            max_steps_per_second: 1e8,
+            ..flight
+        })
+        .unwrap(),
+    );
+    assert!(
+        reference.foot_force.iter().all(|f| f.z == 0.0),
+        "not in flight"
+    );
+    let error = |step: f64| {
+        let s = last(
+            hex.run(&RunOptions {
+                integrator: Integrator::LinearlyImplicit { step },
+                ..flight
+            })
+            .unwrap(),
+        );
+        (s.velocity - reference.velocity).norm()
+            + (s.leg_joint_rate_rms - reference.leg_joint_rate_rms).abs()
+    };
+    let (e1, e2, e3) = (error(2.5e-4), error(1.25e-4), error(6.25e-5));
+    assert!(
+        e1 / e2 > FLIGHT_ORDER_RATIO_MIN && e2 / e3 > FLIGHT_ORDER_RATIO_MIN,
+        "errors {e1:e}, {e2:e}, {e3:e}"
+    );
+}
