@@ -25,7 +25,7 @@
 use gait_limit_cycle::nalgebra::DMatrix;
 use gait_limit_cycle::{
     Autonomous, BasinCriterion, BasinGrid, Direction, FixedPointOptions, GuardAction, HybridSystem,
-    PeriodOptions, Periodicity, SectionChart, SectionCoordinate, StepDown, StrideMap,
+    PeriodOptions, Periodicity, ScanOptions, SectionChart, SectionCoordinate, StepDown, StrideMap,
     StrideOptions, basin_of_attraction, detect_period, find_fixed_point, step_down_robustness,
 };
 
@@ -158,7 +158,12 @@ fn main() -> gait_limit_cycle::Result<()> {
         convergence_tol: Some(1e-6),
     };
     let opts = StrideOptions::default();
-    let (h, mode) = step_down_robustness(&wheel, &fp.z, 0.2, 10, 1e-4, &opts, &criterion)?;
+    let scan = ScanOptions {
+        max: 0.2,
+        scan: 10,
+        tol: 1e-4,
+    };
+    let (h, mode) = step_down_robustness(&wheel, &fp.z, &scan, &opts, &criterion)?;
     let above = match mode {
         Some(m) => format!("above it the wheel ends in {m:?}"),
         None => "every scanned height is recovered from".to_string(),

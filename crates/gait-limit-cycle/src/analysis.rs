@@ -507,51 +507,58 @@ pub fn basin_of_attraction<M: PoincareMap + ?Sized>(
 /// overflowed `usize` for huge counts; the report's basin has 900).
 pub const MAX_BASIN_CELLS: usize = 100_000_000;
 
-/// Largest `s ∈ [0, s_max]` such that `center + s·direction` still satisfies `criterion`
-/// ("the largest applied disturbance with which the walker still converges", report §2.2.2):
-/// scan `scan` equally spaced values, then bisect between the last success and the first
-/// failure to `tol`. Returns `(s, failure mode just beyond s)`.
+/// Options of a scan-then-bisect search for the largest tolerated disturbance
+/// ([`scan_and_bisect`], [`largest_disturbance`], [`step_down_robustness`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct ScanOptions {
+    /// Largest disturbance tried (the caller's unit), default 1.
+    pub max: f64,
+    /// Equally spaced disturbances scanned in `(0, max]` before the bisection (at least 1),
+    /// default 20.
+    pub scan: usize,
+    /// Bisection tolerance (the caller's unit), default 1e-4.
+    pub tol: f64,
+}
+
+impl Default for ScanOptions {
+    fn default() -> Self {
+        Self {
+            max: 1.0,
+            scan: 20,
+            tol: 1e-4,
+        }
+    }
+}
+
+/// The largest `s ∈ [0, opts.max]` such that `trial(s')` succeeds for every scanned `s' ≤ s`:
+/// scan `opts.scan` equally spaced values, then bisect between the last success and the first
+/// failure to `opts.tol`. `trial` returns whether the disturbance `s` is tolerated and the
+/// failure mode if not. Returns `(s, failure mode just beyond s)` (`None` if every scanned
+/// value succeeded).
 ///
-/// Bounded: `scan` map evaluations of `criterion.steps` strides, then a bisection that stops
-/// at `tol`, when the midpoint no longer moves (a `tol` below the spacing of f64 near `s`
-/// looped forever), or after 2100 halvings.
+/// Bounded: `opts.scan` trials, then a bisection that stops at `tol`, when the midpoint no
+/// longer moves (a `tol` below the spacing of f64 near `s` looped forever), or after 2100
+/// halvings.
 ///
 /// # Errors
-/// [`Error::NonPositive`] for bad `s_max`, `tol`; [`Error::OutOfRange`] for a bad
-/// `convergence_tol`; [`Error::DimensionMismatch`] if `center` or `direction` does not have
-/// `map.dim()` entries (a short direction was silently truncated); integrator errors.
-pub fn largest_disturbance<M: PoincareMap + ?Sized>(
-    map: &M,
-    center: &[f64],
-    direction: &[f64],
-    s_max: f64,
-    scan: usize,
-    tol: f64,
-    criterion: &BasinCriterion,
+/// [`Error::NonPositive`] for a `max` or `tol` that is not finite and > 0; errors of `trial`.
+pub fn scan_and_bisect(
+    opts: &ScanOptions,
+    mut trial: impl FnMut(f64) -> Result<(bool, Option<FailureMode>)>,
 ) -> Result<(f64, Option<FailureMode>)> {
-    ensure_positive("s_max", s_max)?;
-    ensure_positive("tol", tol)?;
-    check_criterion(criterion)?;
-    crate::error::ensure_len("center (length)", center.len(), map.dim())?;
-    crate::error::ensure_len("direction (length)", direction.len(), map.dim())?;
-    let test = |s: f64| -> Result<BasinCell> {
-        let z: Vec<f64> = center
-            .iter()
-            .zip(direction)
-            .map(|(c, d)| c + s * d)
-            .collect();
-        basin_cell(map, &z, center, criterion)
-    };
-    let scan = scan.max(1);
+    let s_max = ensure_positive("max", opts.max)?;
+    let tol = ensure_positive("tol", opts.tol)?;
+    let scan = opts.scan.max(1);
     let mut lo = 0.0;
     let mut hi = None;
     for k in 1..=scan {
         let s = s_max * k as f64 / scan as f64;
-        let c = test(s)?;
-        if c.inside {
+        let (ok, failure) = trial(s)?;
+        if ok {
             lo = s;
         } else {
-            hi = Some((s, c.failure));
+            hi = Some((s, failure));
             break;
         }
     }
@@ -563,15 +570,45 @@ pub fn largest_disturbance<M: PoincareMap + ?Sized>(
         if h - lo <= tol || mid <= lo || mid >= h {
             break;
         }
-        let c = test(mid)?;
-        if c.inside {
+        let (ok, failure) = trial(mid)?;
+        if ok {
             lo = mid;
         } else {
             h = mid;
-            mode = c.failure;
+            mode = failure;
         }
     }
     Ok((lo, mode))
+}
+
+/// Largest `s ∈ [0, opts.max]` such that `center + s·direction` still satisfies `criterion`
+/// ("the largest applied disturbance with which the walker still converges", report §2.2.2),
+/// by [`scan_and_bisect`]. Returns `(s, failure mode just beyond s)`.
+///
+/// # Errors
+/// [`Error::NonPositive`] for bad `opts.max`, `opts.tol`; [`Error::OutOfRange`] for a bad
+/// `convergence_tol`; [`Error::DimensionMismatch`] if `center` or `direction` does not have
+/// `map.dim()` entries (a short direction was silently truncated); integrator errors.
+pub fn largest_disturbance<M: PoincareMap + ?Sized>(
+    map: &M,
+    center: &[f64],
+    direction: &[f64],
+    opts: &ScanOptions,
+    criterion: &BasinCriterion,
+) -> Result<(f64, Option<FailureMode>)> {
+    ensure_positive("max", opts.max)?;
+    ensure_positive("tol", opts.tol)?;
+    check_criterion(criterion)?;
+    crate::error::ensure_len("center (length)", center.len(), map.dim())?;
+    crate::error::ensure_len("direction (length)", direction.len(), map.dim())?;
+    scan_and_bisect(opts, |s| {
+        let z: Vec<f64> = center
+            .iter()
+            .zip(direction)
+            .map(|(c, d)| c + s * d)
+            .collect();
+        basin_cell(map, &z, center, criterion).map(|c| (c.inside, c.failure))
+    })
 }
 
 /// Options of [`radial_basin`].
@@ -734,15 +771,12 @@ pub fn radial_basin<M: PoincareMap + ?Sized>(
             let mut d = vec![0.0; dim];
             d[axes[0]] = scales[0] * a.cos();
             d[axes[1]] = scales[1] * a.sin();
-            largest_disturbance(
-                map,
-                center,
-                &d,
-                options.s_max,
-                options.scan,
-                options.tol,
-                criterion,
-            )
+            let scan = ScanOptions {
+                max: options.s_max,
+                scan: options.scan,
+                tol: options.tol,
+            };
+            largest_disturbance(map, center, &d, &scan, criterion)
         })
         .collect::<Result<_>>()?;
     let (radii, failures) = rays.into_iter().unzip();
@@ -825,59 +859,27 @@ pub fn step_down_trial<W: StepDown>(
     })
 }
 
-/// Step-down robustness: the largest height `h ≤ h_max` such that every scanned height up to
-/// `h` is recovered from (scan of `scan` heights, then bisection to `tol` between the last
-/// recovered and the first failed height). Returns the height and the failure mode just above
-/// it (`None` if every height up to `h_max` was recovered from).
-///
-/// Bounded like [`largest_disturbance`] (scan, then a bisection that stops at `tol`, when the
-/// midpoint no longer moves, or after 2100 halvings).
+/// Step-down robustness: the largest height `h ≤ scan.max` such that every scanned height up
+/// to `h` is recovered from ([`step_down_trial`] with `opts` and `criterion`), by
+/// [`scan_and_bisect`]. Returns the height and the failure mode just above it (`None` if every
+/// height up to `scan.max` was recovered from).
 ///
 /// # Errors
-/// [`Error::NonPositive`] for bad `h_max`, `tol`; [`Error::OutOfRange`] for a bad
+/// [`Error::NonPositive`] for bad `scan.max`, `scan.tol`; [`Error::OutOfRange`] for a bad
 /// `convergence_tol`; integrator errors.
 pub fn step_down_robustness<W: StepDown>(
     walker: &W,
     z_star: &[f64],
-    h_max: f64,
-    scan: usize,
-    tol: f64,
+    scan: &ScanOptions,
     opts: &StrideOptions,
     criterion: &BasinCriterion,
 ) -> Result<(f64, Option<FailureMode>)> {
-    ensure_positive("h_max", h_max)?;
-    ensure_positive("tol", tol)?;
+    ensure_positive("max", scan.max)?;
+    ensure_positive("tol", scan.tol)?;
     check_criterion(criterion)?;
-    let scan = scan.max(1);
-    let mut lo = 0.0;
-    let mut hi = None;
-    for k in 1..=scan {
-        let h = h_max * k as f64 / scan as f64;
-        let t = step_down_trial(walker, z_star, h, opts, criterion)?;
-        if t.recovered {
-            lo = h;
-        } else {
-            hi = Some((h, t.failure));
-            break;
-        }
-    }
-    let Some((mut h, mut mode)) = hi else {
-        return Ok((h_max, None));
-    };
-    for _ in 0..MAX_BISECTIONS {
-        let mid = 0.5 * (lo + h);
-        if h - lo <= tol || mid <= lo || mid >= h {
-            break;
-        }
-        let t = step_down_trial(walker, z_star, mid, opts, criterion)?;
-        if t.recovered {
-            lo = mid;
-        } else {
-            h = mid;
-            mode = t.failure;
-        }
-    }
-    Ok((lo, mode))
+    scan_and_bisect(scan, |h| {
+        step_down_trial(walker, z_star, h, opts, criterion).map(|t| (t.recovered, t.failure))
+    })
 }
 
 impl StepDown for crate::walkers::SimplestWalker {

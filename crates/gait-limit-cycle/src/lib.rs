@@ -17,9 +17,9 @@ mod walkers;
 pub use analysis::{
     BasinCell, BasinCriterion, BasinGrid, Bifurcation, BifurcationKind, Branch, BranchPoint,
     ContinuationOptions, DiagramColumn, MAX_BASIN_CELLS, MAX_CONTINUATION_POINTS, RadialBasin,
-    RadialBasinOptions, StepDown, StepDownTrial, basin_cell, basin_of_attraction,
-    bifurcation_diagram, continue_branch, largest_disturbance, radial_basin, step_down_robustness,
-    step_down_trial,
+    RadialBasinOptions, ScanOptions, StepDown, StepDownTrial, basin_cell, basin_of_attraction,
+    bifurcation_diagram, continue_branch, largest_disturbance, radial_basin, scan_and_bisect,
+    step_down_robustness, step_down_trial,
 };
 pub use error::{Error, Result};
 pub use floquet::{FloquetMode, FloquetModes, SectionCoordinate};

@@ -2,8 +2,8 @@
 
 use gait_limit_cycle::{
     BasinCriterion, BasinGrid, BifurcationKind, ContinuationOptions, PeriodOptions, Periodicity,
-    SimplestWalker, StrideMap, StrideOptions, basin_of_attraction, continue_branch, detect_period,
-    largest_disturbance, step_down_robustness,
+    ScanOptions, SimplestWalker, StrideMap, StrideOptions, basin_of_attraction, continue_branch,
+    detect_period, largest_disturbance, step_down_robustness,
 };
 
 fn map_at(g: f64) -> gait_limit_cycle::Result<StrideMap<SimplestWalker>> {
@@ -11,6 +11,11 @@ fn map_at(g: f64) -> gait_limit_cycle::Result<StrideMap<SimplestWalker>> {
         SimplestWalker::garcia_1998(g)?,
         StrideOptions::default(),
     ))
+}
+
+/// Scan options `(max, scan, tol)`.
+fn scan(max: f64, scan: usize, tol: f64) -> ScanOptions {
+    ScanOptions { max, scan, tol }
 }
 
 #[test]
@@ -68,7 +73,8 @@ fn basin_is_deterministic_and_contains_the_fixed_point() {
     assert_eq!(a, b);
     assert!(a[12].inside, "centre cell");
     assert!(a.iter().any(|c| !c.inside), "some cells fall");
-    let (s, mode) = largest_disturbance(&map, &z, &[0.0, 1.0], 0.2, 10, 1e-4, &crit).unwrap();
+    let (s, mode) =
+        largest_disturbance(&map, &z, &[0.0, 1.0], &scan(0.2, 10, 1e-4), &crit).unwrap();
     assert!(s > 0.0 && s < 0.2 && mode.is_some(), "{s} {mode:?}");
 }
 
@@ -80,8 +86,14 @@ fn step_down_robustness_is_positive() {
         steps: 20,
         convergence_tol: Some(1e-3),
     };
-    let (h, mode) =
-        step_down_robustness(&w, &z, 0.05, 10, 1e-4, &StrideOptions::default(), &crit).unwrap();
+    let (h, mode) = step_down_robustness(
+        &w,
+        &z,
+        &scan(0.05, 10, 1e-4),
+        &StrideOptions::default(),
+        &crit,
+    )
+    .unwrap();
     assert!(h > 0.0 && h < 0.05, "{h}");
     assert!(mode.is_some());
 }
@@ -112,8 +124,17 @@ fn bad_analysis_inputs_are_typed_errors() {
         continue_branch(map_at, 0.01, 0.005, &z, 1, &ContinuationOptions::default()),
         Err(Error::InvalidRange { .. })
     ));
-    assert!(largest_disturbance(&map, &z, &[1.0, 0.0], -1.0, 10, 1e-4, &crit).is_err());
-    assert!(step_down_robustness(&w, &z, 0.01, 5, 0.0, &StrideOptions::default(), &crit).is_err());
+    assert!(largest_disturbance(&map, &z, &[1.0, 0.0], &scan(-1.0, 10, 1e-4), &crit).is_err());
+    assert!(
+        step_down_robustness(
+            &w,
+            &z,
+            &scan(0.01, 5, 0.0),
+            &StrideOptions::default(),
+            &crit
+        )
+        .is_err()
+    );
 }
 
 #[test]
@@ -171,4 +192,23 @@ fn walk_yields_the_map_iterates_and_ends_at_a_failure() {
             .all(|o| matches!(o, MapOutcome::Step { .. }))
     );
     assert!(walk.next().is_none());
+}
+
+/// `scan_and_bisect` finds a threshold to its tolerance and reports the failure beyond it; a
+/// trial that always succeeds gives `max`.
+#[test]
+fn scan_and_bisect_finds_a_threshold() {
+    use gait_limit_cycle::{FailureMode, scan_and_bisect};
+    let opts = scan(1.0, 7, 1e-9);
+    let (s, mode) = scan_and_bisect(&opts, |s| {
+        Ok((s <= 0.3, (s > 0.3).then_some(FailureMode::Fell)))
+    })
+    .unwrap();
+    assert!((0.3 - 1e-9..=0.3).contains(&s), "{s}");
+    assert_eq!(mode, Some(FailureMode::Fell));
+    assert_eq!(
+        scan_and_bisect(&opts, |_| Ok((true, None))).unwrap(),
+        (1.0, None)
+    );
+    assert!(scan_and_bisect(&scan(0.0, 7, 1e-9), |_| Ok((true, None))).is_err());
 }

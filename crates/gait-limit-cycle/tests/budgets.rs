@@ -16,9 +16,9 @@ use gait_limit_cycle::compliant::{
 };
 use gait_limit_cycle::{
     Autonomous, BasinCriterion, BasinGrid, CompassWalker, CycleOptions, Direction, Error,
-    FixedPointOptions, Section, StrideMap, StrideOptions, VanDerPol, basin_of_attraction,
-    cycle_extremes, find_fixed_point, find_limit_cycle, largest_disturbance, simulate_stride,
-    stride_trajectory,
+    FixedPointOptions, ScanOptions, Section, StrideMap, StrideOptions, VanDerPol,
+    basin_of_attraction, cycle_extremes, find_fixed_point, find_limit_cycle, largest_disturbance,
+    simulate_stride, stride_trajectory,
 };
 use proptest::prelude::*;
 
@@ -78,14 +78,19 @@ fn wrong_lengths_are_typed_errors() {
     let seed = rw.seed();
     let r = seed.len();
     let criterion = BasinCriterion::default();
+    let scan = ScanOptions {
+        max: 0.1,
+        scan: 4,
+        tol: 1e-3,
+    };
     for len in [0, r - 1, r + 1] {
         let v = vec![0.0; len];
-        let e = largest_disturbance(&map, &seed, &v, 0.1, 4, 1e-3, &criterion).unwrap_err();
+        let e = largest_disturbance(&map, &seed, &v, &scan, &criterion).unwrap_err();
         assert!(
             dimension_mismatch(&e, "direction (length)", len, r),
             "{e:?}"
         );
-        let e = largest_disturbance(&map, &v, &seed, 0.1, 4, 1e-3, &criterion).unwrap_err();
+        let e = largest_disturbance(&map, &v, &seed, &scan, &criterion).unwrap_err();
         assert!(dimension_mismatch(&e, "center (length)", len, r), "{e:?}");
         let grid = BasinGrid {
             axes: [0, 1],

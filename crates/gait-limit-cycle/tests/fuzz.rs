@@ -15,8 +15,8 @@ use gait_limit_cycle::{
     Adaptation, Autonomous, BasinCriterion, BasinGrid, CompassParams, CompassWalker,
     ContinuationOptions, CycleOptions, Direction, Error, FixedPointOptions, HybridSystem, Iterated,
     JacobianMethod, Lienard, LienardDomain, LurieOscillator, MapOutcome, OscillatorParams,
-    PassiveLti, PeriodOptions, Periodicity, PoincareMap, Rayleigh, Result, Section, SectionChart,
-    SimplestWalker, StrideMap, StrideOptions, StrideOutcome, VanDerPol, basin_cell,
+    PassiveLti, PeriodOptions, Periodicity, PoincareMap, Rayleigh, Result, ScanOptions, Section,
+    SectionChart, SimplestWalker, StrideMap, StrideOptions, StrideOutcome, VanDerPol, basin_cell,
     basin_of_attraction, bifurcation_diagram, central_difference_jacobian, check_lienard,
     continue_branch, detect_period, find_fixed_point, find_limit_cycle, largest_disturbance,
     min_strike_angle, rayleigh_to_van_der_pol_residual, saltation, simulate_stride,
@@ -328,7 +328,7 @@ proptest! {
         }
         let q = Quadratic { a: 0.0, b: 0.5 };
         let crit = BasinCriterion { steps: 3, convergence_tol: conv };
-        if let Ok((s, _)) = largest_disturbance(&q, &[0.0], &dir, s_max, scan, dtol, &crit) {
+        if let Ok((s, _)) = largest_disturbance(&q, &[0.0], &dir, &ScanOptions { max: s_max, scan, tol: dtol }, &crit) {
             prop_assert!(s.is_finite() && s >= 0.0 && s <= s_max);
         }
         let grid = BasinGrid { axes: [0, 0], ranges: [[range[0], range[1]], [range[0], range[1]]], counts: [n_grid.0, n_grid.1] };
@@ -472,7 +472,18 @@ fn bisection_below_f64_spacing_ends() {
         steps: 1,
         convergence_tol: None,
     };
-    let (s, mode) = largest_disturbance(&q, &[0.0], &[1.0], 1e7, 3, 5e-324, &crit).unwrap();
+    let (s, mode) = largest_disturbance(
+        &q,
+        &[0.0],
+        &[1.0],
+        &ScanOptions {
+            max: 1e7,
+            scan: 3,
+            tol: 5e-324,
+        },
+        &crit,
+    )
+    .unwrap();
     assert!(s > 0.0 && s < 1e7 && mode.is_some(), "{s} {mode:?}");
     let w = SimplestWalker::garcia_1998(0.009).unwrap();
     let z = w.seed();
@@ -481,9 +492,11 @@ fn bisection_below_f64_spacing_ends() {
     let r = step_down_robustness(
         &w,
         &z,
-        1e300,
-        1,
-        5e-324,
+        &ScanOptions {
+            max: 1e300,
+            scan: 1,
+            tol: 5e-324,
+        },
         &opts,
         &BasinCriterion {
             steps: 1,

@@ -128,7 +128,18 @@ fn walker_radii_match_largest_disturbance_and_repeat() {
     );
     for (a, r) in rb.angles.iter().zip(&rb.radii) {
         let d = [0.1 * a.cos(), 0.1 * a.sin()];
-        let (s, _) = largest_disturbance(&map, &z, &d, 0.2, 10, 1e-4, &crit).unwrap();
+        let (s, _) = largest_disturbance(
+            &map,
+            &z,
+            &d,
+            &gait_limit_cycle::ScanOptions {
+                max: 0.2,
+                scan: 10,
+                tol: 1e-4,
+            },
+            &crit,
+        )
+        .unwrap();
         assert_eq!(s, *r);
     }
     // the walker's basin is thin: its polygon is elongated (Schwab & Wisse 2001)

@@ -2681,9 +2681,11 @@ fn fig_2_9(ctx: &Ctx) -> Result<ChapterPart> {
                     glc::step_down_robustness(
                         &w,
                         &fp.z,
-                        0.02,
-                        if ctx.quick { 8 } else { 20 },
-                        if ctx.quick { 2e-4 } else { 2e-5 },
+                        &glc::ScanOptions {
+                            max: 0.02,
+                            scan: if ctx.quick { 8 } else { 20 },
+                            tol: if ctx.quick { 2e-4 } else { 2e-5 },
+                        },
                         &opts,
                         &converge,
                     )?
