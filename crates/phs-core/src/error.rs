@@ -167,6 +167,15 @@ pub enum Error {
         /// First index `i` with `v[i] <= v[i-1]`.
         index: usize,
     },
+    /// The optional wall-clock limit of a solver ([`crate::ode::SolverOptions::time_limit`])
+    /// has passed.
+    #[error("time limit of {limit_s} s exhausted at t = {t}")]
+    TimeLimit {
+        /// The limit (s of wall-clock time).
+        limit_s: f64,
+        /// Simulated time reached (s).
+        t: f64,
+    },
     /// A collection (a matrix, a list of points) that must have at least one element has none.
     #[error("`{name}` is empty")]
     Empty {

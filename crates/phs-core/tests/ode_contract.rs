@@ -440,3 +440,54 @@ fn test_model_exact_solutions_at_their_edges() {
         })
     ));
 }
+
+/// The optional wall-clock limit: a solve that needs more time than its limit ends with
+/// `TimeLimit` (whatever the method), and a limit that is not reached leaves the result
+/// bitwise the same as without one.
+#[test]
+fn time_limit_ends_a_long_solve_and_does_not_change_a_short_one() {
+    use phs_core::ode::test_models::Harmonic;
+    use phs_core::ode::{Method, NoEvents, Record, SolverOptions, solve};
+    use std::time::Duration;
+    let sys = Harmonic { omega: 1.0 };
+    for method in [Method::Dopri5, Method::Radau5, Method::Bdf, Method::Rk4] {
+        // 10⁹ fixed steps or 10⁷ periods at rtol 1e-12: far more than 1 ms of work
+        let mut long = SolverOptions::new(1e-12, 1e-12)
+            .unwrap()
+            .with_max_steps(usize::MAX)
+            .unwrap()
+            .with_time_limit(Duration::from_millis(1))
+            .unwrap()
+            .with_record(Record::Nothing);
+        long.fixed_step = Some(1e-2);
+        let r = solve(method, &sys, 0.0, &[1.0, 0.0], 1e7, &NoEvents, &long);
+        assert!(
+            matches!(r, Err(Error::TimeLimit { limit_s, t }) if limit_s == 1e-3 && t > 0.0 && t < 1e7),
+            "{method:?}: {r:?}"
+        );
+        let mut short = SolverOptions::new(1e-8, 1e-10).unwrap();
+        short.fixed_step = Some(1e-2);
+        let plain = solve(method, &sys, 0.0, &[1.0, 0.0], 1.0, &NoEvents, &short).unwrap();
+        let limited = solve(
+            method,
+            &sys,
+            0.0,
+            &[1.0, 0.0],
+            1.0,
+            &NoEvents,
+            &short
+                .clone()
+                .with_time_limit(Duration::from_secs(3600))
+                .unwrap(),
+        )
+        .unwrap();
+        assert_eq!(plain.last_state(), limited.last_state(), "{method:?}");
+    }
+    assert!(matches!(
+        SolverOptions::default().with_time_limit(Duration::ZERO),
+        Err(Error::NonPositive {
+            name: "time_limit",
+            ..
+        })
+    ));
+}

@@ -7,7 +7,7 @@ use nalgebra::DMatrix;
 use super::events::EventTracker;
 use super::linalg::DenseLu;
 use super::{
-    EventFunctions, EventHit, MAX_NONFINITE_RETRIES, NoEvents, OdeSystem, SolverOptions,
+    Budget, EventFunctions, EventHit, MAX_NONFINITE_RETRIES, NoEvents, OdeSystem, SolverOptions,
     SolverStats, StepOutcome, Stepper, assert_in_last_step, begin_attempt, check_construction,
     check_finite_state, check_len, check_start, checked_t_end, initial_step, stepper_common,
 };
@@ -99,7 +99,7 @@ pub struct Bdf<S: OdeSystem, E = NoEvents> {
     atol: Vec<f64>,
     newton_tol: f64,
     h_max: f64,
-    max_steps: usize,
+    budget: Budget,
     t: f64,
     t_end: f64,
     t_prev: f64,
@@ -202,7 +202,7 @@ impl<S: OdeSystem, E: EventFunctions> Bdf<S, E> {
             atol,
             newton_tol: (10.0 * f64::EPSILON / rtol).max(0.03f64.min(rtol.sqrt())),
             h_max: opts.h_max,
-            max_steps: opts.max_steps,
+            budget: Budget::new(opts),
             t: t0,
             t_end,
             t_prev: t0,
@@ -458,7 +458,7 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Bdf<S, E> {
         let mut model_error: Option<S::Error> = None;
         let (t_new, err_norm, safety, last) = loop {
             let (h_clipped, last) =
-                begin_attempt(&self.stats, self.max_steps, self.t, self.t_end, self.h)?;
+                begin_attempt(&self.stats, &self.budget, self.t, self.t_end, self.h)?;
             if h_clipped != self.h {
                 self.change_d(h_clipped / self.h);
             }

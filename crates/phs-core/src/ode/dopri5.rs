@@ -2,7 +2,7 @@
 
 use super::events::EventTracker;
 use super::{
-    EventFunctions, EventHit, MAX_NONFINITE_RETRIES, NoEvents, OdeSystem, SolverOptions,
+    Budget, EventFunctions, EventHit, MAX_NONFINITE_RETRIES, NoEvents, OdeSystem, SolverOptions,
     SolverStats, StepOutcome, Stepper, assert_in_last_step, begin_attempt, check_construction,
     check_finite_state, check_len, check_start, checked_t_end, error_norm, initial_step,
     stepper_common,
@@ -88,7 +88,7 @@ pub struct Dopri5<S: OdeSystem, E = NoEvents> {
     atol: Vec<f64>,
     h_max: f64,
     h_initial: Option<f64>,
-    max_steps: usize,
+    budget: Budget,
     t: f64,
     t_end: f64,
     t_prev: f64,
@@ -150,7 +150,7 @@ impl<S: OdeSystem, E: EventFunctions> Dopri5<S, E> {
             atol,
             h_max: opts.h_max,
             h_initial: opts.h_initial,
-            max_steps: opts.max_steps,
+            budget: Budget::new(opts),
             t: t0,
             t_end,
             t_prev: t0,
@@ -325,7 +325,7 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Dopri5<S, E> {
         let mut nonfinite = 0usize;
         let (h_taken, h_next, last) = loop {
             let (h_clipped, last) =
-                begin_attempt(&self.stats, self.max_steps, self.t, self.t_end, h)?;
+                begin_attempt(&self.stats, &self.budget, self.t, self.t_end, h)?;
             h = h_clipped;
             let finite = match self.stages(h) {
                 Ok(finite) => finite,

@@ -441,6 +441,43 @@ pub(crate) fn check_construction(
     check_start(t0, x0, t_end)
 }
 
+/// A stepper's work budget: attempted steps, and optionally wall-clock time from its
+/// construction ([`SolverOptions::max_steps`], [`SolverOptions::time_limit`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Budget {
+    max_steps: usize,
+    deadline: Option<(std::time::Instant, std::time::Duration)>,
+}
+
+impl Budget {
+    pub(crate) fn new(opts: &SolverOptions) -> Self {
+        Self {
+            max_steps: opts.max_steps,
+            deadline: opts.time_limit.map(|l| (std::time::Instant::now(), l)),
+        }
+    }
+
+    /// [`Error::TooManySteps`] once `attempted` reaches the step budget, [`Error::TimeLimit`]
+    /// once the wall-clock limit has passed.
+    pub(crate) fn check(&self, attempted: usize, t: f64) -> Result<()> {
+        if attempted >= self.max_steps {
+            return Err(Error::TooManySteps {
+                max_steps: self.max_steps,
+                t,
+            });
+        }
+        if let Some((start, limit)) = self.deadline
+            && start.elapsed() > limit
+        {
+            return Err(Error::TimeLimit {
+                limit_s: limit.as_secs_f64(),
+                t,
+            });
+        }
+        Ok(())
+    }
+}
+
 /// [`Error::DimensionMismatch`] unless `got == expected`.
 pub(crate) fn check_len(name: &'static str, got: usize, expected: usize) -> Result<()> {
     if got == expected {
@@ -706,6 +743,13 @@ pub struct SolverOptions {
     /// Step size (s) of the fixed-step method [`Method::Rk4`] (required by it, ignored by the
     /// adaptive methods; default `None`).
     pub fixed_step: Option<f64>,
+    /// Optional wall-clock limit on a stepper's work, measured from its construction (default
+    /// `None`: no limit). When set, a step that would start after the limit returns
+    /// [`Error::TimeLimit`]. A run that ends within the limit is bitwise the same as without
+    /// one; whether a run ends within it depends on the machine, so results that must be
+    /// reproducible bound their work by [`Self::max_steps`] instead.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub time_limit: Option<std::time::Duration>,
 }
 
 impl Default for SolverOptions {
@@ -718,6 +762,7 @@ impl Default for SolverOptions {
             record: Record::Steps,
             atol_vector: None,
             fixed_step: None,
+            time_limit: None,
         }
     }
 }
@@ -765,6 +810,16 @@ impl SolverOptions {
     /// Set the step budget.
     ///
     /// # Errors
+    /// A wall-clock limit on a stepper's work ([`Self::time_limit`]).
+    ///
+    /// # Errors
+    /// [`Error::NonPositive`] for a zero limit.
+    pub fn with_time_limit(mut self, limit: std::time::Duration) -> Result<Self> {
+        self.time_limit = Some(limit);
+        self.validate()?;
+        Ok(self)
+    }
+
     /// [`Error::NonPositive`] if `max_steps == 0`.
     pub fn with_max_steps(mut self, max_steps: usize) -> Result<Self> {
         self.max_steps = max_steps;
@@ -827,11 +882,18 @@ impl SolverOptions {
     /// Check all fields (the [`Record::Times`] range is checked by [`solve`]).
     ///
     /// # Errors
-    /// As [`Tolerances::new`]; [`Error::NonPositive`] for `h_max ≤ 0`, `h_initial ≤ 0` or
-    /// `max_steps == 0`; [`Error::NonFinite`] for a NaN `h_max` or non-finite `h_initial`;
+    /// As [`Tolerances::new`]; [`Error::NonPositive`] for `h_max ≤ 0`, `h_initial ≤ 0`, a zero
+    /// `time_limit` or `max_steps == 0`; [`Error::NonFinite`] for a NaN `h_max` or non-finite
+    /// `h_initial`;
     /// [`Error::NotIncreasing`] / [`Error::NonFinite`] for bad [`Record::Times`].
     pub fn validate(&self) -> Result<()> {
         self.tolerances.validate()?;
+        if self.time_limit.is_some_and(|l| l.is_zero()) {
+            return Err(Error::NonPositive {
+                name: "time_limit",
+                value: 0.0,
+            });
+        }
         if self.h_max.is_nan() {
             return Err(Error::NonFinite {
                 name: "h_max",
@@ -1047,14 +1109,12 @@ pub(crate) fn checked_t_end(t: f64, t_end: f64) -> Result<f64> {
 /// `t_end` (returns `(h, last)`), and the step-size underflow test `h ≤ 16 ε |t|`.
 pub(crate) fn begin_attempt(
     stats: &SolverStats,
-    max_steps: usize,
+    budget: &Budget,
     t: f64,
     t_end: f64,
     mut h: f64,
 ) -> Result<(f64, bool)> {
-    if stats.steps + stats.rejected >= max_steps {
-        return Err(Error::TooManySteps { max_steps, t });
-    }
+    budget.check(stats.steps + stats.rejected, t)?;
     let remaining = t_end - t;
     let last = h >= remaining * (1.0 - 1e-12) || t + h >= t_end;
     if last {

@@ -10,7 +10,7 @@ use nalgebra::{Complex, DMatrix};
 use super::events::EventTracker;
 use super::linalg::DenseLu;
 use super::{
-    EventFunctions, EventHit, MAX_NONFINITE_RETRIES, NoEvents, OdeSystem, SolverOptions,
+    Budget, EventFunctions, EventHit, MAX_NONFINITE_RETRIES, NoEvents, OdeSystem, SolverOptions,
     SolverStats, StepOutcome, Stepper, assert_in_last_step, begin_attempt, check_construction,
     check_finite_state, check_len, check_start, checked_t_end, initial_step, stepper_common,
 };
@@ -146,7 +146,7 @@ pub struct Radau5<S: OdeSystem, E = NoEvents> {
     atol: Vec<f64>,
     h_max: f64,
     h_initial: Option<f64>,
-    max_steps: usize,
+    budget: Budget,
     fnewt: f64,
     t: f64,
     t_end: f64,
@@ -235,7 +235,7 @@ impl<S: OdeSystem, E: EventFunctions> Radau5<S, E> {
             atol,
             h_max: opts.h_max,
             h_initial: opts.h_initial,
-            max_steps: opts.max_steps,
+            budget: Budget::new(opts),
             fnewt,
             t: t0,
             t_end,
@@ -569,7 +569,7 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Radau5<S, E> {
         let mut model_error: Option<S::Error>;
         let (h_taken, h_next, last) = loop {
             let (h_clipped, last) =
-                begin_attempt(&self.stats, self.max_steps, self.t, self.t_end, h)?;
+                begin_attempt(&self.stats, &self.budget, self.t, self.t_end, h)?;
             h = h_clipped;
             if self.need_jac {
                 self.stats.jac_evals += 1;

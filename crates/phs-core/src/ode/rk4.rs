@@ -3,7 +3,7 @@
 
 use super::events::EventTracker;
 use super::{
-    EventFunctions, EventHit, NoEvents, OdeSystem, SolverOptions, SolverStats, StepOutcome,
+    Budget, EventFunctions, EventHit, NoEvents, OdeSystem, SolverOptions, SolverStats, StepOutcome,
     Stepper, assert_in_last_step, check_construction, check_finite_state, check_len, check_start,
     checked_t_end, stepper_common,
 };
@@ -47,7 +47,7 @@ pub struct Rk4<S: OdeSystem, E = NoEvents> {
     ws: S::Workspace,
     tracker: EventTracker<E>,
     h: f64,
-    max_steps: usize,
+    budget: Budget,
     t: f64,
     t_end: f64,
     t_prev: f64,
@@ -108,7 +108,7 @@ impl<S: OdeSystem, E: EventFunctions> Rk4<S, E> {
             ws,
             tracker: EventTracker::new(events, n),
             h,
-            max_steps: opts.max_steps,
+            budget: Budget::new(opts),
             t: t0,
             t_end,
             t_prev: t0,
@@ -199,13 +199,7 @@ impl<S: OdeSystem, E: EventFunctions> Stepper for Rk4<S, E> {
         if self.finished {
             return Ok(StepOutcome::ReachedEnd);
         }
-        if self.stats.steps >= self.max_steps {
-            return Err(Error::TooManySteps {
-                max_steps: self.max_steps,
-                t: self.t,
-            }
-            .into());
-        }
+        self.budget.check(self.stats.steps, self.t)?;
         if !self.f_valid {
             self.eval_f()?;
         }
