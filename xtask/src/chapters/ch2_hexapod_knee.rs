@@ -167,16 +167,22 @@ fn rms_about_mean(x: &[f64]) -> f64 {
 }
 
 fn simulate(concept: LegConcept, k: f64, f: f64, opts: &RunOptions) -> Result<Cell> {
-    simulate_damped(concept, k, f, opts, 1.0)
+    simulate_damped(concept, k, f, opts, 1.0, CLEARANCE)
 }
 
-/// [`simulate`] with the leg damping c_leg scaled by `damping`.
+/// The drop of every run: the lowest foot starts this far (m) above the ground.
+const CLEARANCE: f64 = 0.001;
+/// The perturbed start of the fall-sensitivity runs: a drop from twice as high (m).
+const CLEARANCE_PERTURBED: f64 = 0.002;
+
+/// [`simulate`] with the leg damping c_leg scaled by `damping`, dropped from `clearance` (m).
 fn simulate_damped(
     concept: LegConcept,
     k: f64,
     f: f64,
     opts: &RunOptions,
     damping: f64,
+    clearance: f64,
 ) -> Result<Cell> {
     let err = |e: hexapod_cpg::Error| HarnessError::experiment(ID, e);
     let d = Design::at(k, f);
@@ -184,7 +190,7 @@ fn simulate_damped(
         .hexapod_with(concept, |p| p.leg_damping *= damping)
         .map_err(err)?;
     let joints = leg_joints(&d, concept).map_err(err)?;
-    let x0 = hex.initial_state(0.001).map_err(err)?;
+    let x0 = hex.initial_state(clearance).map_err(err)?;
     let n = (opts.duration / SAMPLE_DT).floor() as usize;
     let times: Vec<f64> = (1..=n).map(|i| i as f64 * SAMPLE_DT).collect();
     let so = SolverOptions::new(opts.rtol, opts.atol)
@@ -338,7 +344,7 @@ fn internal(ctx: &Ctx) -> Result<ChapterPart> {
         Some((k, f)) => {
             let factors = [DAMPING_FACTORS[0], DAMPING_FACTORS[2]];
             let runs = par_runs(ctx, "hexapod concept 3 (damping)", &factors, |&d| {
-                simulate_damped(LegConcept::Knee, k, f, &opts, d)
+                simulate_damped(LegConcept::Knee, k, f, &opts, d, CLEARANCE)
             })?;
             let nominal = get(LegConcept::Knee, k, f);
             let show =
@@ -463,6 +469,42 @@ fn internal(ctx: &Ctx) -> Result<ChapterPart> {
         fall_share(LegConcept::Insect, COMPARE_F),
         fall_share(LegConcept::Knee, COMPARE_F),
     );
+    // sensitivity of the fall pattern to the start: the same runs dropped from 2 mm
+    let concepts = [LegConcept::Slip, LegConcept::Insect, LegConcept::Knee];
+    let perturbed_specs: Vec<(LegConcept, f64)> = concepts
+        .iter()
+        .flat_map(|&c| ks.iter().map(move |&k| (c, k)))
+        .collect();
+    let perturbed = par_runs(
+        ctx,
+        "hexapod concept 3 (start)",
+        &perturbed_specs,
+        |&(c, k)| simulate_damped(c, k, COMPARE_F, &opts, 1.0, CLEARANCE_PERTURBED),
+    )?;
+    let perturbed_share = |c: LegConcept| {
+        let row: Vec<&Cell> = perturbed.iter().filter(|x| x.concept == c).collect();
+        row.iter().filter(|x| x.fell_at.is_some()).count() as f64 / row.len().max(1) as f64
+    };
+    let (p1, p2, p3) = (
+        perturbed_share(LegConcept::Slip),
+        perturbed_share(LegConcept::Insect),
+        perturbed_share(LegConcept::Knee),
+    );
+    let changed = perturbed
+        .iter()
+        .filter(|p| {
+            get(p.concept, p.k, COMPARE_F)
+                .is_some_and(|n| n.fell_at.is_some() != p.fell_at.is_some())
+        })
+        .count();
+    let start_text = format!(
+        "dropped from {:.0} mm instead of {:.0} mm, the fall shares are {p1:.2} / {p2:.2} / \
+         {p3:.2} and {changed} of the {} runs change between standing and falling: the fall \
+         pattern is sensitive to the start, so the comparison is one sample of it",
+        CLEARANCE_PERTURBED * 1e3,
+        CLEARANCE * 1e3,
+        perturbed.len()
+    );
     let knee_listing: Vec<String> = cells
         .iter()
         .filter(|x| x.concept == LegConcept::Knee)
@@ -502,7 +544,7 @@ fn internal(ctx: &Ctx) -> Result<ChapterPart> {
             "docs/models/hexapod.md#concept-3",
             format!(
                 "fall shares at ν = {COMPARE_F} Hz: concepts 1 / 2 / 3 {s1:.2} / {s2:.2} / \
-                 {s3:.2}; {damping_text}; {GEOMETRY_FIXED}"
+                 {s3:.2}; {start_text}; {damping_text}; {GEOMETRY_FIXED}"
             ),
         ))
         .note(format!(
