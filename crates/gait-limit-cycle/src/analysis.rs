@@ -376,7 +376,7 @@ pub struct BasinCell {
 ///
 /// # Errors
 /// [`Error::OutOfRange`] for a `convergence_tol` that is NaN or negative (`+∞` means
-/// survival only); integrator errors (a non-finite `z0` is [`Error::Ode`] for stride maps).
+/// survival only); integrator errors (a non-finite `z0` is [`Error::Phs`] for stride maps).
 pub fn basin_cell<M: PoincareMap + ?Sized>(
     map: &M,
     z0: &[f64],

@@ -39,7 +39,7 @@ pub enum Error {
     /// An integrator error of `phs-core` (step-size underflow, step budget, non-finite state,
     /// invalid tolerances).
     #[error("integrator: {0}")]
-    Ode(#[from] phs_core::Error),
+    Phs(#[from] phs_core::Error),
     /// A Newton iteration (fixed point, periodic orbit, continuation corrector) did not converge.
     #[error("{what}: no convergence after {iterations} iterations (residual {residual:e})")]
     NoConvergence {
@@ -109,14 +109,14 @@ pub enum Error {
     /// A matrix or vector argument has the wrong dimension: a state, seed, guess, centre or
     /// direction whose length is not the model's dimension, a non-square Jacobian, a label or
     /// scale list of the wrong length.
-    #[error("{what}: expected {expected}, found {found}")]
+    #[error("dimension mismatch for `{name}`: expected {expected}, got {got}")]
     DimensionMismatch {
         /// What was measured.
-        what: &'static str,
+        name: &'static str,
         /// The dimension required.
         expected: usize,
         /// The dimension given.
-        found: usize,
+        got: usize,
     },
     /// No imaginary-axis crossing of the linearised loop was found for `0 < k ≤ k_max`.
     #[error("no pole of G_k reaches the imaginary axis for 0 < k <= {k_max}")]
@@ -139,15 +139,15 @@ pub(crate) fn ensure_positive(name: &'static str, value: f64) -> Result<f64> {
 }
 
 /// Checks that a slice the caller passed has the length the model needs: a mismatch is an
-/// [`Error::DimensionMismatch`] (`expected` the model's, `found` the caller's length).
-pub(crate) fn ensure_len(what: &'static str, found: usize, expected: usize) -> Result<()> {
-    if found == expected {
+/// [`Error::DimensionMismatch`] (`expected` the model's, `got` the caller's length).
+pub(crate) fn ensure_len(name: &'static str, got: usize, expected: usize) -> Result<()> {
+    if got == expected {
         Ok(())
     } else {
         Err(Error::DimensionMismatch {
-            what,
+            name,
             expected,
-            found,
+            got,
         })
     }
 }

@@ -100,9 +100,9 @@ impl FloquetMode {
     pub fn weights_scaled(&self, scales: &[f64]) -> Result<Vec<f64>> {
         if scales.len() != self.vector.len() {
             return Err(Error::DimensionMismatch {
-                what: "coordinate scales of a Floquet mode",
+                name: "coordinate scales of a Floquet mode",
                 expected: self.vector.len(),
-                found: scales.len(),
+                got: scales.len(),
             });
         }
         for &s in scales {
@@ -145,16 +145,16 @@ impl FloquetModes {
         let (n, m) = jacobian.shape();
         if n != m {
             return Err(Error::DimensionMismatch {
-                what: "columns of a Jacobian for eigenvectors (must equal its rows)",
+                name: "columns of a Jacobian for eigenvectors (must equal its rows)",
                 expected: n,
-                found: m,
+                got: m,
             });
         }
         if coordinates.len() != n {
             return Err(Error::DimensionMismatch {
-                what: "section coordinates of a Floquet analysis",
+                name: "section coordinates of a Floquet analysis",
                 expected: n,
-                found: coordinates.len(),
+                got: coordinates.len(),
             });
         }
         if let Some(&v) = jacobian.iter().find(|v| !v.is_finite()) {

@@ -132,7 +132,7 @@ impl StrideOptions {
     /// Options with tolerances `rtol`, `atol` and stride time limit `t_max`.
     ///
     /// # Errors
-    /// [`Error::Ode`] for invalid tolerances, [`Error::NonPositive`] for `t_max ≤ 0`.
+    /// [`Error::Phs`] for invalid tolerances, [`Error::NonPositive`] for `t_max ≤ 0`.
     pub fn new(rtol: f64, atol: f64, t_max: f64) -> Result<Self> {
         ensure_positive("t_max", t_max)?;
         Ok(Self {
@@ -208,7 +208,7 @@ impl StrideOutcome {
 /// [`StrideOptions::new`]) with a typed error.
 ///
 /// # Errors
-/// [`Error::Ode`] for integrator failures (a non-finite `x0`, a non-finite right-hand side,
+/// [`Error::Phs`] for integrator failures (a non-finite `x0`, a non-finite right-hand side,
 /// guard or state, the step budget); [`Error::Grazing`] if the reset guard is crossed
 /// tangentially while sensitivities are requested; [`Error::NonFinite`] if the reset map
 /// gives a non-finite state or sensitivity; [`Error::DimensionMismatch`] if

@@ -177,7 +177,7 @@ pub(crate) fn next_crossing<A: Autonomous + ?Sized>(
 /// offset); [`Error::TrajectoryFailed`] if the section is not crossed within
 /// `max_return_time`; [`Error::NoConvergence`] / [`Error::Singular`] if Newton fails (also
 /// for a NaN residual or a monodromy matrix whose eigenvalues do not converge);
-/// [`Error::Ode`] for integrator failures (a non-finite guess, a diverging trajectory);
+/// [`Error::Phs`] for integrator failures (a non-finite guess, a diverging trajectory);
 /// [`Error::InvalidCount`] if `x_guess` or the section normal does not have `sys.dim()`
 /// entries.
 ///
@@ -297,7 +297,7 @@ pub fn find_limit_cycle<A: Autonomous + ?Sized>(
 /// not to the sampling).
 ///
 /// # Errors
-/// [`Error::Ode`] for integrator failures; [`Error::InvalidCount`] if `i ≥ sys.dim()`
+/// [`Error::Phs`] for integrator failures; [`Error::InvalidCount`] if `i ≥ sys.dim()`
 /// (`count = i`, `max = dim − 1`) or the cycle's start state does not have `sys.dim()`
 /// entries.
 pub fn cycle_extremes<A: Autonomous + ?Sized>(

@@ -16,7 +16,7 @@
 use nalgebra::{DMatrix, DVector};
 use num_dual::Dual64;
 
-use crate::error::{Error, Result, ensure_finite, ensure_positive};
+use crate::error::{Error, Result, ensure_finite, ensure_len, ensure_positive};
 use crate::flow::Autonomous;
 use crate::oscillators::DualFn;
 
@@ -79,7 +79,7 @@ struct PassiveLtiRepr {
 #[cfg(feature = "serde")]
 impl TryFrom<PassiveLtiRepr> for PassiveLti {
     type Error = Error;
-    /// Through [`PassiveLti::new`], which also checks the sizes ([`Error::InvalidCount`]).
+    /// Through [`PassiveLti::new`], which also checks the sizes ([`Error::DimensionMismatch`]).
     fn try_from(r: PassiveLtiRepr) -> Result<Self> {
         Self::new(r.a, r.b, r.c, r.p)
     }
@@ -95,25 +95,18 @@ impl PassiveLti {
     /// passed every `defect > tolerance` comparison: such systems were accepted as passive);
     /// [`Error::NotPassive`] if `P` is not symmetric positive definite, `AᵀP + PA` has an
     /// eigenvalue > `KYP_TOL·scale`, or `PB ≠ C`; [`Error::NoConvergence`] if a symmetric
-    /// eigenvalue iteration exceeds its bound; [`Error::InvalidCount`] (with `min = max = n`)
-    /// if the dimensions of `a` (n × n), `b`, `c` (n) and `p` (n × n) disagree.
+    /// eigenvalue iteration exceeds its bound; [`Error::DimensionMismatch`] if the dimensions
+    /// of `a` (n × n), `b`, `c` (n) and `p` (n × n) disagree.
     pub fn new(a: DMatrix<f64>, b: DVector<f64>, c: DVector<f64>, p: DMatrix<f64>) -> Result<Self> {
         let n = a.nrows();
-        for (name, count) in [
+        for (name, got) in [
             ("columns of A", a.ncols()),
             ("length of b", b.len()),
             ("length of c", c.len()),
             ("rows of P", p.nrows()),
             ("columns of P", p.ncols()),
         ] {
-            if count != n {
-                return Err(Error::InvalidCount {
-                    name,
-                    count,
-                    min: n,
-                    max: n,
-                });
-            }
+            ensure_len(name, got, n)?;
         }
         if n == 0 {
             return Err(Error::InvalidCount {

@@ -78,7 +78,7 @@ pub trait PoincareMap: Sync {
     /// `S(z)`, with the exact Jacobian if `jacobian` is true.
     ///
     /// # Errors
-    /// Integrator errors ([`Error::Ode`], [`Error::Grazing`]).
+    /// Integrator errors ([`Error::Phs`], [`Error::Grazing`]).
     fn apply(&self, z: &[f64], jacobian: bool) -> Result<MapOutcome>;
 
     /// Names and units of the map's coordinates, the rows of its Floquet modes
@@ -407,7 +407,7 @@ pub(crate) fn inf_norm_diff(a: &[f64], b: &[f64]) -> f64 {
 /// non-finite Jacobian at the converged point; [`Error::DimensionMismatch`] if the map's
 /// [`PoincareMap::coordinates`] do not match its dimension, or if `seed.len() != map.dim()`
 /// (`expected` the map's dimension, `found` the seed's length); integrator errors (a
-/// non-finite seed is [`Error::Ode`]).
+/// non-finite seed is [`Error::Phs`]).
 pub fn find_fixed_point<M: PoincareMap + ?Sized>(
     map: &M,
     seed: &[f64],

@@ -34,8 +34,8 @@ fn config(cases: u32) -> ProptestConfig {
 }
 
 fn dimension_mismatch(e: &Error, name: &str, len: usize, dim: usize) -> bool {
-    matches!(e, Error::DimensionMismatch { what, expected, found }
-        if *what == name && *found == len && *expected == dim)
+    matches!(e, Error::DimensionMismatch { name: n, expected, got }
+        if *n == name && *got == len && *expected == dim)
 }
 
 const GAMMA: f64 = 0.009;
@@ -158,7 +158,7 @@ proptest! {
                 prop_assert!(s.speed().is_finite());
             }
             Ok(CompliantOutcome::Failed { t, .. }) => prop_assert!(t.is_finite()),
-            Err(e) => prop_assert!(matches!(e, Error::Ode(_) | Error::NonFinite { .. }), "{e:?}"),
+            Err(e) => prop_assert!(matches!(e, Error::Phs(_) | Error::NonFinite { .. }), "{e:?}"),
         }
     }
 }

@@ -50,7 +50,7 @@ fn section_state_round_trips_and_rejects_other_lengths() {
     for n in [0, 7, 9, 11, 13] {
         assert!(matches!(
             SectionState::from_coordinates(&vec![0.0; n]),
-            Err(Error::DimensionMismatch { found, .. }) if found == n
+            Err(Error::DimensionMismatch { got, .. }) if got == n
         ));
     }
 }

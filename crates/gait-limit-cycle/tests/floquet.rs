@@ -176,7 +176,7 @@ fn bad_input_is_a_typed_error() {
         FloquetModes::of_matrix(&rect),
         Err(Error::DimensionMismatch {
             expected: 2,
-            found: 3,
+            got: 3,
             ..
         })
     ));
@@ -193,7 +193,7 @@ fn bad_input_is_a_typed_error() {
         FloquetModes::new(&DMatrix::identity(2, 2), labels),
         Err(Error::DimensionMismatch {
             expected: 2,
-            found: 1,
+            got: 1,
             ..
         })
     ));

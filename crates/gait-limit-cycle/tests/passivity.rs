@@ -115,11 +115,10 @@ fn non_passive_systems_are_rejected() {
     );
     assert!(matches!(
         r,
-        Err(gait_limit_cycle::Error::InvalidCount {
+        Err(gait_limit_cycle::Error::DimensionMismatch {
             name: "length of b",
-            count: 1,
-            min: 2,
-            max: 2
+            expected: 2,
+            got: 1
         })
     ));
     assert!(LurieOscillator::van_der_pol_type(0.5, -1.0).is_err());

@@ -53,8 +53,8 @@ pub enum Error {
         problem: &'static str,
     },
     /// A slice, vector or matrix passed by the caller has the wrong size.
-    #[error("`{name}` has length {got}, expected {expected}")]
-    Dimension {
+    #[error("dimension mismatch for `{name}`: expected {expected}, got {got}")]
+    DimensionMismatch {
         /// Name of the argument.
         name: &'static str,
         /// The length the model requires.
@@ -82,9 +82,9 @@ pub enum Error {
         /// The iteration bound.
         iterations: usize,
     },
-    /// An integrator failed.
+    /// An error of phs-core (its integrators, its checks), wrapped.
     #[error("integrator: {0}")]
-    Integrator(#[from] phs_core::Error),
+    Phs(#[from] phs_core::Error),
 }
 
 /// Result alias with [`Error`] as the default error.

@@ -602,7 +602,7 @@ impl Hexapod {
     /// [`Hexapod::hip_targets`] with the state length checked.
     ///
     /// # Errors
-    /// [`Error::Dimension`] if `x` does not have [`OdeSystem::dim`] entries.
+    /// [`Error::DimensionMismatch`] if `x` does not have [`OdeSystem::dim`] entries.
     pub fn try_hip_targets(&self, t: f64, x: &[f64]) -> Result<[HipTarget; LEG_COUNT]> {
         self.multibody_state(x)?;
         Ok(self.hip_targets(t, x))
@@ -647,11 +647,11 @@ impl Hexapod {
     /// The multibody position and velocity inside a hexapod state.
     ///
     /// # Errors
-    /// [`Error::Dimension`] if `x` does not have [`OdeSystem::dim`] entries.
+    /// [`Error::DimensionMismatch`] if `x` does not have [`OdeSystem::dim`] entries.
     pub fn multibody_state<'a>(&self, x: &'a [f64]) -> Result<(&'a [f64], &'a [f64])> {
         let (nq, v_end, _, dim) = self.offsets();
         if x.len() != dim {
-            return Err(Error::Dimension {
+            return Err(Error::DimensionMismatch {
                 name: "hexapod state",
                 expected: dim,
                 got: x.len(),
@@ -668,7 +668,7 @@ impl Hexapod {
     /// buffers): a diagnostic, not for the hot loop.
     ///
     /// # Errors
-    /// [`Error::Dimension`] if `x` does not have [`OdeSystem::dim`] entries.
+    /// [`Error::DimensionMismatch`] if `x` does not have [`OdeSystem::dim`] entries.
     pub fn forces(&self, t: f64, x: &[f64]) -> Result<HexapodForces> {
         self.multibody_state(x)?;
         let mut dx = vec![0.0; x.len()];
@@ -696,7 +696,7 @@ impl Hexapod {
     /// multibody state only); the same numbers as [`Hexapod::forces`].
     ///
     /// # Errors
-    /// [`Error::Dimension`] if `x` does not have [`OdeSystem::dim`] entries.
+    /// [`Error::DimensionMismatch`] if `x` does not have [`OdeSystem::dim`] entries.
     pub fn contact_forces(&self, x: &[f64]) -> Result<[Vector3<f64>; LEG_COUNT]> {
         let (pos, vel) = self.multibody_state(x)?;
         let kin = self.mb.kinematics(pos, vel);
@@ -713,7 +713,7 @@ impl Hexapod {
     /// generalized force of a world force `F` on the foot.
     ///
     /// # Errors
-    /// [`Error::Dimension`] if `x` does not have [`OdeSystem::dim`] entries.
+    /// [`Error::DimensionMismatch`] if `x` does not have [`OdeSystem::dim`] entries.
     pub fn foot_jacobian(&self, x: &[f64], leg: Leg) -> Result<Matrix3xX<f64>> {
         let (pos, _) = self.multibody_state(x)?;
         let (b, p) = self.foot(leg);
@@ -737,7 +737,7 @@ impl Hexapod {
     /// [`Hexapod::feet`] with the state length checked.
     ///
     /// # Errors
-    /// [`Error::Dimension`] if `x` does not have [`OdeSystem::dim`] entries.
+    /// [`Error::DimensionMismatch`] if `x` does not have [`OdeSystem::dim`] entries.
     pub fn try_feet(&self, x: &[f64]) -> Result<[Point3<f64>; LEG_COUNT]> {
         self.multibody_state(x)?;
         Ok(self.feet(x))
@@ -926,7 +926,7 @@ impl Hexapod {
     /// [`Hexapod::ledger`] with the state length checked.
     ///
     /// # Errors
-    /// [`Error::Dimension`] if `x` does not have [`OdeSystem::dim`] entries.
+    /// [`Error::DimensionMismatch`] if `x` does not have [`OdeSystem::dim`] entries.
     pub fn try_ledger(&self, t: f64, x: &[f64]) -> Result<Ledger> {
         self.multibody_state(x)?;
         Ok(self.ledger(t, x))
@@ -1205,7 +1205,7 @@ pub struct RunOptions {
     /// Step budget of the whole run (every attempted DOPRI5 step counts), default 200 000.
     /// The run's budget is the smaller of this and [`RunOptions::max_steps_per_second`] ×
     /// `duration`; when it is exhausted the run fails with
-    /// `Error::Integrator(TooManySteps)`.
+    /// `Error::Phs(TooManySteps)`.
     pub max_steps: usize,
     /// Step budget per simulated second, default 100 000: the gaits of the report's studies
     /// need at most about 10 500 steps per simulated second at the default tolerances
@@ -1277,7 +1277,7 @@ impl RunOptions {
     /// [`Error::NonPositive`], [`Error::NonFinite`], [`Error::OutOfRange`] (settle must lie
     /// in `[0, duration)`, sample_dt ≤ duration, `duration / sample_dt` ≤
     /// [`RunOptions::MAX_SAMPLES`], `name = "samples"`); [`Error::NonPositive`] for
-    /// `max_steps = 0` or a `max_steps_per_second` that is not > 0; [`Error::Integrator`] with
+    /// `max_steps = 0` or a `max_steps_per_second` that is not > 0; [`Error::Phs`] with
     /// `UnsupportedMethod` for [`Method::Rk4`].
     pub fn validate(&self) -> Result<()> {
         positive("duration", self.duration)?;

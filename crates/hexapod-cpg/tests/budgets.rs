@@ -5,7 +5,7 @@
 //!   simulated second) ends in a typed `TooManySteps` after `RunOptions::step_budget` steps;
 //!   the property cases (leg stiffness 10²…10¹², 0.02 s) are each bounded by 2000 steps.
 //! * `try_kinematics`, `try_passive_torques`, `try_forward_dynamics`, `Hexapod::try_feet`,
-//!   `try_hip_targets`, `try_ledger`: a state of the wrong length is an `Error::Dimension`.
+//!   `try_hip_targets`, `try_ledger`: a state of the wrong length is an `Error::DimensionMismatch`.
 
 use hexapod_cpg::{
     CpgCommand, CpgParams, Error, Gait, Hexapod, HexapodParams, HipMap, LegConcept,
@@ -79,7 +79,7 @@ fn a_stiff_leg_exhausts_the_default_budget() {
         ..RunOptions::default()
     };
     match hex.run(&opts) {
-        Err(Error::Integrator(phs_core::Error::TooManySteps { max_steps, t })) => {
+        Err(Error::Phs(phs_core::Error::TooManySteps { max_steps, t })) => {
             assert_eq!(max_steps, 5_000);
             assert!(t < 0.05);
         }
@@ -114,7 +114,7 @@ fn checked_entry_points_reject_wrong_lengths() {
     let dim = hex.dim();
     let dimension = |e: Error, what: &str| {
         assert!(
-            matches!(e, Error::Dimension { name, .. } if name == what),
+            matches!(e, Error::DimensionMismatch { name, .. } if name == what),
             "{e:?}"
         );
     };
@@ -157,7 +157,7 @@ proptest! {
                 prop_assert!(r.steps <= 2000);
                 prop_assert!(r.samples.iter().all(|s| s.position.iter().all(|v| v.is_finite())));
             }
-            Err(Error::Integrator(e)) => prop_assert!(
+            Err(Error::Phs(e)) => prop_assert!(
                 matches!(e, phs_core::Error::TooManySteps { max_steps: 2000, .. }
                     | phs_core::Error::StepSizeUnderflow { .. }
                     | phs_core::Error::NonFiniteState { .. }),

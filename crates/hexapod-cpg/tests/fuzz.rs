@@ -358,7 +358,7 @@ proptest! {
                 Error::NonFinite { .. }
                 | Error::NonPositive { .. }
                 | Error::OutOfRange { .. }
-                | Error::Integrator(_),
+                | Error::Phs(_),
             ) => {}
             Err(e) => prop_assert!(false, "unexpected error {e}"),
         }

@@ -260,6 +260,6 @@ fn run_with_bdf_closes_the_ledger_and_reports_its_work() {
     };
     assert!(matches!(
         hex.run(&rk4),
-        Err(Error::Integrator(phs_core::Error::UnsupportedMethod { .. }))
+        Err(Error::Phs(phs_core::Error::UnsupportedMethod { .. }))
     ));
 }

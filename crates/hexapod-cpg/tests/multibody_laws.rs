@@ -555,7 +555,7 @@ fn wrong_sizes_are_typed_errors() {
     let p = mb.position(&Isometry3::identity(), &vec![0.0; mb.joint_count()]);
     let v = vec![0.0; nv];
     let dim = |r: Result<(), Error>, name: &str| match r {
-        Err(Error::Dimension { name: n, .. }) => assert_eq!(n, name),
+        Err(Error::DimensionMismatch { name: n, .. }) => assert_eq!(n, name),
         other => panic!("{name}: {other:?}"),
     };
     dim(mb.mass_matrix(&p[..nq - 1]).map(drop), "position");

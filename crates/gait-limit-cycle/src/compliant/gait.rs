@@ -58,9 +58,9 @@ impl SectionState {
     pub fn from_coordinates(w: &[f64]) -> Result<Self> {
         if w.len() != 8 && w.len() != 12 {
             return Err(Error::DimensionMismatch {
-                what: "section coordinates (length)",
+                name: "section coordinates (length)",
                 expected: if w.len() < 10 { 8 } else { 12 },
-                found: w.len(),
+                got: w.len(),
             });
         }
         Ok(Self {

@@ -36,7 +36,7 @@ impl CompliantOptions {
     /// Options with tolerances `rtol`, `atol` (report: 10⁻¹⁰ both) and `integrator`.
     ///
     /// # Errors
-    /// [`crate::Error::Ode`] for invalid tolerances.
+    /// [`crate::Error::Phs`] for invalid tolerances.
     pub fn new(rtol: f64, atol: f64, integrator: Method) -> Result<Self> {
         Ok(Self {
             integrator,
@@ -366,7 +366,7 @@ impl CompliantWalker {
     /// restarts the integrator.
     ///
     /// # Errors
-    /// Integrator errors ([`crate::Error::Ode`]); [`crate::Error::InvalidCount`] if
+    /// Integrator errors ([`crate::Error::Phs`]); [`crate::Error::InvalidCount`] if
     /// `start.x.len() != DIM`.
     pub fn stride(&self, start: &StrideStart, opts: &CompliantOptions) -> Result<CompliantOutcome> {
         Ok(self.stride_impl(start, opts, false)?.0)

@@ -86,7 +86,7 @@ fn check_len(name: &'static str, got: usize, expected: usize) -> Result<()> {
     if got == expected {
         Ok(())
     } else {
-        Err(Error::Dimension {
+        Err(Error::DimensionMismatch {
             name,
             expected,
             got,
@@ -189,7 +189,7 @@ impl Multibody {
     /// Check a state's position and velocity lengths.
     ///
     /// # Errors
-    /// [`Error::Dimension`] (`name = "position"` or `"velocity"`).
+    /// [`Error::DimensionMismatch`] (`name = "position"` or `"velocity"`).
     pub fn check_state(&self, pos: &[f64], vel: &[f64]) -> Result<()> {
         check_len("position", pos.len(), self.nq())?;
         check_len("velocity", vel.len(), self.nv())
@@ -199,7 +199,7 @@ impl Multibody {
     /// outside (a file, a user); the unchecked form is the one the right-hand side uses.
     ///
     /// # Errors
-    /// [`Error::Dimension`] (`"position"`, `"velocity"`).
+    /// [`Error::DimensionMismatch`] (`"position"`, `"velocity"`).
     pub fn try_kinematics(&self, pos: &[f64], vel: &[f64]) -> Result<Kinematics> {
         self.check_state(pos, vel)?;
         Ok(self.kinematics(pos, vel))
@@ -208,7 +208,7 @@ impl Multibody {
     /// [`Multibody::passive_torques`] with the lengths checked.
     ///
     /// # Errors
-    /// [`Error::Dimension`] (`"position"`, `"velocity"`, `"tau"`: length n).
+    /// [`Error::DimensionMismatch`] (`"position"`, `"velocity"`, `"tau"`: length n).
     pub fn try_passive_torques(&self, pos: &[f64], vel: &[f64], tau: &mut [f64]) -> Result<()> {
         self.check_state(pos, vel)?;
         check_len("tau", tau.len(), self.joint_count())?;
@@ -221,7 +221,7 @@ impl Multibody {
     /// generalized forces of length nv.
     ///
     /// # Errors
-    /// [`Error::Dimension`] (`"position"`, `"velocity"`, `"tau"`, `"f_ext"`, `"acceleration"`).
+    /// [`Error::DimensionMismatch`] (`"position"`, `"velocity"`, `"tau"`, `"f_ext"`, `"acceleration"`).
     pub fn try_forward_dynamics(
         &self,
         pos: &[f64],
@@ -287,7 +287,7 @@ impl Multibody {
     /// Allocates the result and a workspace; [`Multibody::mass_matrix_with`] does not.
     ///
     /// # Errors
-    /// [`Error::Dimension`] for a position of the wrong length.
+    /// [`Error::DimensionMismatch`] for a position of the wrong length.
     pub fn mass_matrix(&self, pos: &[f64]) -> Result<DMatrix<f64>> {
         let nv = self.nv();
         let mut m = DMatrix::zeros(nv, nv);
@@ -298,7 +298,7 @@ impl Multibody {
     /// As [`Multibody::mass_matrix`], into `m` (nv × nv) with a kept workspace.
     ///
     /// # Errors
-    /// [`Error::Dimension`] for a position or matrix of the wrong size.
+    /// [`Error::DimensionMismatch`] for a position or matrix of the wrong size.
     pub fn mass_matrix_with(
         &self,
         ws: &mut DynamicsWorkspace,
@@ -371,7 +371,7 @@ impl Multibody {
     /// Allocates the result and a workspace; [`Multibody::inverse_dynamics_with`] does not.
     ///
     /// # Errors
-    /// [`Error::Dimension`] for inputs of the wrong length.
+    /// [`Error::DimensionMismatch`] for inputs of the wrong length.
     pub fn inverse_dynamics(
         &self,
         pos: &[f64],
@@ -394,7 +394,7 @@ impl Multibody {
     /// As [`Multibody::inverse_dynamics`], into `tau` (length nv) with a kept workspace.
     ///
     /// # Errors
-    /// [`Error::Dimension`] for inputs of the wrong length.
+    /// [`Error::DimensionMismatch`] for inputs of the wrong length.
     pub fn inverse_dynamics_with(
         &self,
         ws: &mut DynamicsWorkspace,
@@ -455,7 +455,7 @@ impl Multibody {
     /// wrenches), length nv: then `M v̇ + bias = τ`.
     ///
     /// # Errors
-    /// [`Error::Dimension`] for inputs of the wrong length.
+    /// [`Error::DimensionMismatch`] for inputs of the wrong length.
     pub fn bias_forces(&self, pos: &[f64], vel: &[f64]) -> Result<DVector<f64>> {
         self.inverse_dynamics(pos, vel, &vec![0.0; self.nv()], &[])
     }
@@ -464,7 +464,7 @@ impl Multibody {
     /// is the generalized force of gravity, `g = ∂V_g/∂q` along the velocity coordinates.
     ///
     /// # Errors
-    /// [`Error::Dimension`] for a position of the wrong length.
+    /// [`Error::DimensionMismatch`] for a position of the wrong length.
     pub fn gravity_forces(&self, pos: &[f64]) -> Result<DVector<f64>> {
         check_len("position", pos.len(), self.nq())?;
         let z = vec![0.0; self.nv()];
@@ -483,7 +483,7 @@ impl Multibody {
     /// articulated-body scratch is part of the caller's [`DynamicsWorkspace`]).
     ///
     /// # Errors
-    /// [`Error::Dimension`] for inputs of the wrong length.
+    /// [`Error::DimensionMismatch`] for inputs of the wrong length.
     pub fn accelerations(
         &self,
         pos: &[f64],
@@ -506,7 +506,7 @@ impl Multibody {
     /// As [`Multibody::accelerations`], into `acc` (length nv) with a kept workspace.
     ///
     /// # Errors
-    /// [`Error::Dimension`] for inputs of the wrong length.
+    /// [`Error::DimensionMismatch`] for inputs of the wrong length.
     pub fn accelerations_with(
         &self,
         ws: &mut DynamicsWorkspace,
@@ -547,7 +547,7 @@ impl Multibody {
     /// Allocates the result and a workspace; [`Multibody::jacobian_with`] does not.
     ///
     /// # Errors
-    /// [`Error::Dimension`] for a position of the wrong length, [`Error::Index`] for a body
+    /// [`Error::DimensionMismatch`] for a position of the wrong length, [`Error::Index`] for a body
     /// beyond n.
     pub fn jacobian(
         &self,
@@ -564,7 +564,7 @@ impl Multibody {
     /// As [`Multibody::jacobian`], into `j` (6 × nv) with a kept workspace.
     ///
     /// # Errors
-    /// As [`Multibody::jacobian`]; [`Error::Dimension`] for `j` without nv columns.
+    /// As [`Multibody::jacobian`]; [`Error::DimensionMismatch`] for `j` without nv columns.
     pub fn jacobian_with(
         &self,
         ws: &mut DynamicsWorkspace,
@@ -627,7 +627,7 @@ impl Multibody {
     /// Pose `X_WB` of body i at a configuration.
     ///
     /// # Errors
-    /// [`Error::Dimension`] for a position of the wrong length, [`Error::Index`] for a body
+    /// [`Error::DimensionMismatch`] for a position of the wrong length, [`Error::Index`] for a body
     /// beyond n.
     pub fn body_pose(&self, pos: &[f64], i: usize) -> Result<Isometry3<f64>> {
         check_len("position", pos.len(), self.nq())?;
@@ -638,7 +638,7 @@ impl Multibody {
     /// Kinetic, gravitational and spring energy at a state (J).
     ///
     /// # Errors
-    /// [`Error::Dimension`] for inputs of the wrong length.
+    /// [`Error::DimensionMismatch`] for inputs of the wrong length.
     pub fn energy(&self, pos: &[f64], vel: &[f64]) -> Result<Energy> {
         self.check_state(pos, vel)?;
         let kin = self.kinematics(pos, vel);
@@ -656,7 +656,7 @@ impl Multibody {
     /// [`Multibody::position_rate`].
     ///
     /// # Errors
-    /// [`Error::Dimension`] for inputs of the wrong length, [`Error::NonFinite`] for a
+    /// [`Error::DimensionMismatch`] for inputs of the wrong length, [`Error::NonFinite`] for a
     /// non-finite `dt`.
     pub fn integrate(&self, pos: &[f64], vel: &[f64], dt: f64) -> Result<Vec<f64>> {
         self.check_state(pos, vel)?;
