@@ -2,26 +2,24 @@
 //! `phs-core` DOPRI5 integrator used by the limit-cycle and Poincaré tools.
 
 use nalgebra::DMatrix;
+use phs_core::linalg::{self, Scaling};
 use phs_core::ode::{
     Dopri5, EventFunctions, NoEvents, OdeSystem, SolverOptions, StepOutcome, Stepper,
 };
 
 use crate::error::{Error, Result};
 
-/// Iteration budget of the Schur decomposition behind every eigenvalue computation of this
-/// crate (nalgebra's `complex_eigenvalues` iterates without a bound and can spin forever on
-/// a matrix with NaN or overflowing entries). Small well-scaled matrices need < 100.
-pub(crate) const EIGEN_MAX_ITERATIONS: usize = 10_000;
-
-/// Eigenvalues of the square matrix `m` (unsorted) by a Schur decomposition with at most
-/// [`EIGEN_MAX_ITERATIONS`] iterations.
+/// Eigenvalues of the square matrix `m` (unsorted) by the workspace's bounded Schur
+/// decomposition ([`phs_core::linalg::eigenvalues`], `Scaling::WhenExtreme`: an ordinary
+/// matrix is decomposed unchanged; nalgebra's `complex_eigenvalues` iterates without a bound
+/// and can spin forever on a matrix with NaN or overflowing entries). An empty matrix has no
+/// eigenvalues.
 ///
 /// # Errors
-/// [`Error::NonFinite`] for a non-finite entry (or non-finite eigenvalues);
-/// [`Error::NoConvergence`] when the budget is exhausted.
+/// [`Error::NonFinite`] for a non-finite entry; [`Error::NoConvergence`] when the budget is
+/// exhausted or an eigenvalue is not finite.
 pub(crate) fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<nalgebra::Complex<f64>>> {
     if m.is_empty() {
-        // nalgebra's Schur decomposition of a 0 × 0 matrix panics (usize underflow)
         return Ok(Vec::new());
     }
     if let Some(&v) = m.iter().find(|v| !v.is_finite()) {
@@ -30,21 +28,16 @@ pub(crate) fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<nalgebra::Complex<f64>
             value: v,
         });
     }
-    let schur = nalgebra::Schur::try_new(m.clone(), f64::EPSILON, EIGEN_MAX_ITERATIONS).ok_or(
-        Error::NoConvergence {
-            what: "eigenvalues (Schur decomposition)",
-            iterations: EIGEN_MAX_ITERATIONS,
+    linalg::eigenvalues(m, Scaling::WhenExtreme).map_err(|e| match e {
+        phs_core::Error::NoConvergence {
+            what, iterations, ..
+        } => Error::NoConvergence {
+            what,
+            iterations,
             residual: f64::NAN,
         },
-    )?;
-    let e: Vec<nalgebra::Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
-    if let Some(z) = e.iter().find(|z| !(z.re.is_finite() && z.im.is_finite())) {
-        return Err(Error::NonFinite {
-            name: "eigenvalue",
-            value: z.re,
-        });
-    }
-    Ok(e)
+        other => Error::Phs(other),
+    })
 }
 
 /// An autonomous ODE `ẋ = F(x)` (time in the model's unit, usually s) with its Jacobian

@@ -15,6 +15,7 @@
 
 use nalgebra::{DMatrix, DVector};
 use num_dual::Dual64;
+use phs_core::linalg::{self, Scaling};
 
 use crate::error::{Error, Result, ensure_finite, ensure_len, ensure_positive};
 use crate::flow::Autonomous;
@@ -33,22 +34,21 @@ const MAX_GAIN_BISECTIONS: usize = 2_100;
 /// dimension that fits in memory.
 pub const MAX_LTI_ENTRY: f64 = 1e150;
 
-/// Eigenvalues of a symmetric matrix with a bounded iteration (nalgebra's
-/// `symmetric_eigenvalues` iterates without a bound).
+/// Eigenvalues of a symmetric matrix by the workspace's bounded decomposition
+/// ([`phs_core::linalg`]; nalgebra's `symmetric_eigenvalues` iterates without a bound).
 fn symmetric_eigenvalues(m: DMatrix<f64>) -> Result<DVector<f64>> {
-    let e = nalgebra::SymmetricEigen::try_new(m, f64::EPSILON, crate::flow::EIGEN_MAX_ITERATIONS)
-        .ok_or(Error::NoConvergence {
-        what: "symmetric eigenvalues (KYP test)",
-        iterations: crate::flow::EIGEN_MAX_ITERATIONS,
-        residual: f64::NAN,
-    })?;
-    if let Some(&v) = e.eigenvalues.iter().find(|v| !v.is_finite()) {
-        return Err(Error::NonFinite {
+    linalg::symmetric_eigenvalues(&m, Scaling::WhenExtreme).map_err(|e| match e {
+        phs_core::Error::NoConvergence { iterations, .. } => Error::NoConvergence {
+            what: "symmetric eigenvalues (KYP test)",
+            iterations,
+            residual: f64::NAN,
+        },
+        phs_core::Error::NonFinite { value, .. } => Error::NonFinite {
             name: "eigenvalue (KYP test)",
-            value: v,
-        });
-    }
-    Ok(e.eigenvalues)
+            value,
+        },
+        other => Error::Phs(other),
+    })
 }
 
 /// A passive single-input single-output LTI system `(A, B, C)` with a quadratic storage

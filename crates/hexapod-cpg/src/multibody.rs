@@ -2,9 +2,10 @@
 //! base, solved by Featherstone's articulated-body algorithm (see [`Multibody`]).
 
 use nalgebra::{
-    Isometry3, Matrix3, Matrix6, Point3, Quaternion, SymmetricEigen, Translation3, Unit,
-    UnitQuaternion, Vector3, Vector6,
+    Isometry3, Matrix3, Matrix6, Point3, Quaternion, Translation3, Unit, UnitQuaternion, Vector3,
+    Vector6,
 };
+use phs_core::linalg::{self, Scaling};
 use phs_core::ode::OdeSystem;
 use screw_zmp::{adjoint_matrix, coadjoint_matrix};
 
@@ -20,9 +21,6 @@ pub(crate) use implicit::AugmentedFactor;
 /// value of the workspace, [`phs_core::STANDARD_GRAVITY`]).
 pub use phs_core::STANDARD_GRAVITY;
 
-/// Iteration bound of the eigenvalue problem that checks a rotational inertia (3×3: a few
-/// sweeps converge; the bound only stops a pathological input).
-const EIGEN_MAX_ITERATIONS: usize = 1000;
 /// Relative round-off admitted in the triangle inequality of the principal moments (a thin
 /// rod or a flat plate satisfies it with equality).
 const TRIANGLE_RTOL: f64 = 1e-9;
@@ -92,21 +90,18 @@ impl RigidInertia {
                 value: -asym,
             });
         }
-        // principal moments of the inertia scaled to max |I_ij| = 1 (no overflow), by a
-        // bounded Jacobi iteration (nalgebra's `symmetric_eigenvalues` iterates without bound)
-        let scale = i.amax();
-        let principal = if scale > 0.0 {
-            SymmetricEigen::try_new(i / scale, f64::EPSILON, EIGEN_MAX_ITERATIONS)
-                .map(|e| e.eigenvalues * scale)
-        } else {
-            Some(Vector3::zeros())
-        };
-        let Some(mut p) = principal else {
-            return Err(Error::NoConvergence {
+        // principal moments of the inertia by the workspace's bounded decomposition
+        // (`phs_core::linalg`, scaled to max |I_ij| ≤ 1 inside: no overflow; nalgebra's
+        // `symmetric_eigenvalues` iterates without bound)
+        let dyn_i = nalgebra::DMatrix::from_column_slice(3, 3, i.as_slice());
+        let eig = linalg::symmetric_eigenvalues(&dyn_i, Scaling::UnitMax).map_err(|e| match e {
+            phs_core::Error::NoConvergence { iterations, .. } => Error::NoConvergence {
                 what: "principal moments of inertia",
-                iterations: EIGEN_MAX_ITERATIONS,
-            });
-        };
+                iterations,
+            },
+            other => Error::Phs(other),
+        })?;
+        let mut p = Vector3::new(eig[0], eig[1], eig[2]);
         p.as_mut_slice().sort_by(f64::total_cmp);
         if p[0].is_nan() || p[0] <= 0.0 {
             return Err(Error::NonPositive {

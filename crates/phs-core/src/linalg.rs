@@ -35,7 +35,7 @@
 //! # Ok::<(), phs_core::Error>(())
 //! ```
 
-use nalgebra::{DMatrix, DVector, Dyn, SVD, SymmetricEigen};
+use nalgebra::{Complex, DMatrix, DVector, Dyn, SVD, Schur, SymmetricEigen};
 
 use crate::error::{Error, Result};
 
@@ -201,6 +201,39 @@ pub fn symmetric_eigenvalues(m: &DMatrix<f64>, scaling: Scaling) -> Result<DVect
     symmetric_eigen(m, scaling).map(|e| e.eigenvalues())
 }
 
+/// Eigenvalues of a square, possibly nonsymmetric `m` (unsorted, complex-conjugate pairs
+/// adjacent) by a bounded real Schur decomposition of the conditioned matrix, scaled back.
+///
+/// # Errors
+/// As [`symmetric_eigen`]; [`Error::NoConvergence`] also when an eigenvalue is not finite.
+pub fn eigenvalues(m: &DMatrix<f64>, scaling: Scaling) -> Result<Vec<Complex<f64>>> {
+    check_input(m)?;
+    if m.ncols() != m.nrows() {
+        return Err(Error::DimensionMismatch {
+            name: "matrix columns (square)",
+            expected: m.nrows(),
+            got: m.ncols(),
+        });
+    }
+    let no_convergence = Error::NoConvergence {
+        what: "eigenvalues (Schur decomposition)",
+        iterations: MAX_SWEEPS,
+        t: f64::NAN,
+    };
+    let (conditioned, scale) = condition(m, scaling);
+    let schur =
+        Schur::try_new(conditioned, f64::EPSILON, MAX_SWEEPS).ok_or(no_convergence.clone())?;
+    let e: Vec<Complex<f64>> = schur
+        .complex_eigenvalues()
+        .iter()
+        .map(|z| if scale == 1.0 { *z } else { z * scale })
+        .collect();
+    if e.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+        return Err(no_convergence);
+    }
+    Ok(e)
+}
+
 fn check_input(m: &DMatrix<f64>) -> Result<()> {
     if m.is_empty() {
         return Err(Error::Empty { name: "matrix" });
@@ -273,6 +306,8 @@ mod tests {
             }
             let sym = &m * 0.5 + m.transpose() * 0.5;
             let plain_e = SymmetricEigen::try_new(sym, f64::EPSILON, MAX_SWEEPS).expect("converges").eigenvalues;
+            let plain_c: Vec<Complex<f64>> = Schur::try_new(m.clone(), f64::EPSILON, MAX_SWEEPS).expect("converges").complex_eigenvalues().iter().copied().collect();
+            prop_assert_eq!(eigenvalues(&m, Scaling::WhenExtreme).expect("converges"), plain_c);
             prop_assert_eq!(symmetric_eigenvalues(&m, Scaling::WhenExtreme).expect("converges"), plain_e);
         }
     }
