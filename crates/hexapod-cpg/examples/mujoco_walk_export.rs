@@ -5,8 +5,10 @@
 //! (the CPG does not depend on the mechanics, so the targets are a function of time).
 //!
 //! ```text
-//! cargo run --release -p hexapod-cpg --example mujoco_walk_export -- out.json [seconds]
+//! cargo run --release -p hexapod-cpg --example mujoco_walk_export -- [out.json [seconds]]
 //! ```
+//!
+//! Without a path the JSON goes to standard output.
 
 use hexapod_cpg::{
     CpgCommand, CpgParams, Gait, Hexapod, HexapodParams, HipMap, LEG_COUNT, Leg, LegConcept,
@@ -94,15 +96,21 @@ fn model(concept: LegConcept, duration: f64) -> Result<Value, Box<dyn std::error
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
-    let out = args
-        .get(1)
-        .ok_or("usage: mujoco_walk_export out.json [seconds]")?;
     let duration: f64 = args.get(2).map_or(Ok(1.2), |s| s.parse())?;
     let models = LegConcept::ALL
         .iter()
         .map(|&c| model(c, duration))
         .collect::<Result<Vec<_>, _>>()?;
-    std::fs::write(out, serde_json::to_string(&json!({"models": models}))?)?;
-    eprintln!("wrote {} models to {out}", models.len());
+    let text = serde_json::to_string(&json!({"models": models}))?;
+    match args.get(1) {
+        // written beside the target and renamed: a killed run leaves the old file or the new
+        Some(path) => {
+            let tmp = format!("{path}.tmp");
+            std::fs::write(&tmp, text)?;
+            std::fs::rename(&tmp, path)?;
+            eprintln!("wrote {} models to {path}", models.len());
+        }
+        None => println!("{text}"),
+    }
     Ok(())
 }
