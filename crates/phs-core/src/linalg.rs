@@ -173,14 +173,7 @@ pub fn symmetric_eigen(
     m: &DMatrix<f64>,
     scaling: Scaling,
 ) -> Result<Scaled<SymmetricEigen<f64, Dyn>>> {
-    check_input(m)?;
-    if m.ncols() != m.nrows() {
-        return Err(Error::DimensionMismatch {
-            name: "matrix columns (square)",
-            expected: m.nrows(),
-            got: m.ncols(),
-        });
-    }
+    check_square(m)?;
     let sym = m * 0.5 + m.transpose() * 0.5;
     let (conditioned, scale) = condition(&sym, scaling);
     let value = SymmetricEigen::try_new(conditioned, f64::EPSILON, MAX_SWEEPS)
@@ -207,14 +200,7 @@ pub fn symmetric_eigenvalues(m: &DMatrix<f64>, scaling: Scaling) -> Result<DVect
 /// # Errors
 /// As [`symmetric_eigen`]; [`Error::NoConvergence`] also when an eigenvalue is not finite.
 pub fn eigenvalues(m: &DMatrix<f64>, scaling: Scaling) -> Result<Vec<Complex<f64>>> {
-    check_input(m)?;
-    if m.ncols() != m.nrows() {
-        return Err(Error::DimensionMismatch {
-            name: "matrix columns (square)",
-            expected: m.nrows(),
-            got: m.ncols(),
-        });
-    }
+    check_square(m)?;
     let no_convergence = Error::NoConvergence {
         what: "eigenvalues (Schur decomposition)",
         iterations: MAX_SWEEPS,
@@ -232,6 +218,12 @@ pub fn eigenvalues(m: &DMatrix<f64>, scaling: Scaling) -> Result<Vec<Complex<f64
         return Err(no_convergence);
     }
     Ok(e)
+}
+
+/// [`check_input`], and [`Error::DimensionMismatch`] unless `m` is square.
+fn check_square(m: &DMatrix<f64>) -> Result<()> {
+    check_input(m)?;
+    crate::ode::check_len("matrix columns (square)", m.ncols(), m.nrows())
 }
 
 fn check_input(m: &DMatrix<f64>) -> Result<()> {
