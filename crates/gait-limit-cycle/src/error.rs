@@ -8,8 +8,8 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// A parameter that must be strictly positive is not (or is not finite).
-    #[error("parameter `{name}` must be finite and > 0, got {value}")]
+    /// A parameter that must be strictly positive is not (a NaN or ±∞ is [`Error::NonFinite`]).
+    #[error("parameter `{name}` must be > 0, got {value}")]
     NonPositive {
         /// Parameter name.
         name: &'static str,
@@ -129,9 +129,11 @@ pub enum Error {
 /// Result alias of this crate.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
-/// Checks `value > 0` and finite.
+/// Checks `value` finite ([`Error::NonFinite`]) and `> 0` ([`Error::NonPositive`]).
 pub(crate) fn ensure_positive(name: &'static str, value: f64) -> Result<f64> {
-    if value.is_finite() && value > 0.0 {
+    if !value.is_finite() {
+        Err(Error::NonFinite { name, value })
+    } else if value > 0.0 {
         Ok(value)
     } else {
         Err(Error::NonPositive { name, value })

@@ -163,12 +163,16 @@ fn bad_radial_inputs_are_typed_errors() {
             Err(Error::InvalidCount { .. })
         ));
     }
-    for scales in [[0.0, 1.0], [1.0, f64::NAN], [-1.0, 1.0]] {
+    for scales in [[0.0, 1.0], [-1.0, 1.0]] {
         assert!(matches!(
             radial_basin(&map, &c, [0, 1], scales, &opts(8), &CRIT),
             Err(Error::NonPositive { .. })
         ));
     }
+    assert!(matches!(
+        radial_basin(&map, &c, [0, 1], [1.0, f64::NAN], &opts(8), &CRIT),
+        Err(Error::NonFinite { .. })
+    ));
     let mut o = opts(8);
     o.tol = 0.0;
     assert!(matches!(
