@@ -156,7 +156,8 @@ fn detect(a: &BranchPoint, b: &BranchPoint) -> Option<Bifurcation> {
 /// # Errors
 /// [`Error::InvalidRange`] if `mu_end ≤ mu0`, either is not finite, or
 /// `(mu_end − mu0) / min_step` exceeds [`MAX_CONTINUATION_POINTS`];
-/// [`Error::NonPositive`] / [`Error::OutOfRange`] for a `step` that is not finite and > 0 or a
+/// [`Error::NonPositive`] / [`Error::OutOfRange`] for a `step` that is not > 0
+/// ([`Error::NonFinite`] if not finite) or a
 /// `min_step` outside `(0, step]`; [`Error::InvalidCount`] for `p = 0`; corrector errors at
 /// the first point.
 pub fn continue_branch<M, F>(
@@ -542,7 +543,8 @@ impl Default for ScanOptions {
 /// halvings.
 ///
 /// # Errors
-/// [`Error::NonPositive`] for a `max` or `tol` that is not finite and > 0; errors of `trial`.
+/// [`Error::NonPositive`] for a `max` or `tol` that is not > 0 ([`Error::NonFinite`] if not
+/// finite); errors of `trial`.
 pub fn scan_and_bisect(
     opts: &ScanOptions,
     mut trial: impl FnMut(f64) -> Result<(bool, Option<FailureMode>)>,

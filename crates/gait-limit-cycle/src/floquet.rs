@@ -96,7 +96,7 @@ impl FloquetMode {
     ///
     /// # Errors
     /// [`Error::DimensionMismatch`] if `scales` has the wrong length; [`Error::NonPositive`]
-    /// for a scale that is not finite and > 0.
+    /// for a scale that is not > 0 ([`Error::NonFinite`] if not finite).
     pub fn weights_scaled(&self, scales: &[f64]) -> Result<Vec<f64>> {
         if scales.len() != self.vector.len() {
             return Err(Error::DimensionMismatch {

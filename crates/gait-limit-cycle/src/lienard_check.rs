@@ -70,7 +70,7 @@ impl LienardDomain {
     /// and growth threshold F(x_max) ≥ 1.
     ///
     /// # Errors
-    /// [`Error::NonPositive`] for an `x_max` that is not finite and > 0;
+    /// [`Error::NonPositive`] for an `x_max` that is not > 0 ([`Error::NonFinite`] if not finite);
     /// [`Error::OutOfRange`] for `x_max` > [`MAX_LIENARD_X`]; [`Error::InvalidRange`] for
     /// fewer than 8 or more than [`MAX_LIENARD_INTERVALS`] intervals.
     pub fn new(x_max: f64, intervals: usize) -> Result<Self> {

@@ -291,8 +291,9 @@ impl LurieOscillator {
     ///
     /// # Errors
     /// [`Error::NonFinite`] for a non-finite k, [`Error::OutOfRange`] for k < 0,
-    /// [`Error::NonPositive`] for an adaptation with `τ` or `κ` not finite and > 0 (its fields
-    /// are public: a hand-built `Adaptation { tau: 0.0, .. }` divided by zero in the flow).
+    /// [`Error::NonPositive`] for an adaptation with `τ` or `κ` not > 0 ([`Error::NonFinite`]
+    /// if not finite; its fields are public: a hand-built `Adaptation { tau: 0.0, .. }` divided
+    /// by zero in the flow).
     pub fn new(g: PassiveLti, phi: DualFn, k: f64, adaptation: Option<Adaptation>) -> Result<Self> {
         ensure_finite("k", k)?;
         if let Some(a) = adaptation {
@@ -381,7 +382,8 @@ impl LurieOscillator {
     ///
     /// # Errors
     /// [`Error::NoCrossing`] if none; [`Error::NonPositive`] for a `k_max` that is not
-    /// finite and > 0; [`Error::NonFinite`] if `φ'(0)` or a closed-loop matrix is not finite
+    /// positive ([`Error::NonFinite`] if not finite); [`Error::NonFinite`] if `φ'(0)` or a
+    /// closed-loop matrix is not finite
     /// (gains whose products with `B Cᵀ` overflow); [`Error::NoConvergence`] if an eigenvalue
     /// iteration exceeds its bound.
     pub fn critical_gain(&self, k_max: f64, samples: usize) -> Result<CriticalGain> {

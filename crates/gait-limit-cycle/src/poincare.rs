@@ -401,8 +401,8 @@ pub(crate) fn inf_norm_diff(a: &[f64], b: &[f64]) -> f64 {
 /// per step, one fallback of `fallback_iterations` map iterations, `pre_iterations` before.
 ///
 /// # Errors
-/// [`Error::NonPositive`] for a `tol` that is not finite and > 0; [`Error::TrajectoryFailed`]
-/// if the stride from the seed fails; [`Error::NoConvergence`] (also for a residual that is
+/// [`Error::NonPositive`] for a `tol` that is not > 0 ([`Error::NonFinite`] if not finite);
+/// [`Error::TrajectoryFailed`] if the stride from the seed fails; [`Error::NoConvergence`] (also for a residual that is
 /// NaN); [`Error::Singular`] if `DS − I` is singular (a fold); [`Error::NonFinite`] for a
 /// non-finite Jacobian at the converged point; [`Error::DimensionMismatch`] if the map's
 /// [`PoincareMap::coordinates`] do not match its dimension, or if `seed.len() != map.dim()`
