@@ -402,8 +402,8 @@ pub(crate) fn inf_norm_diff(a: &[f64], b: &[f64]) -> f64 {
 ///
 /// # Errors
 /// [`Error::NonPositive`] for a `tol` that is not > 0 ([`Error::NonFinite`] if not finite);
-/// [`Error::TrajectoryFailed`] if the stride from the seed fails; [`Error::NoConvergence`] (also for a residual that is
-/// NaN); [`Error::Singular`] if `DS − I` is singular (a fold); [`Error::NonFinite`] for a
+/// [`Error::TrajectoryFailed`] if the stride from the seed fails; [`Error::NoConvergence`]
+/// (also for a residual that is NaN); [`Error::Singular`] if `DS − I` is singular (a fold); [`Error::NonFinite`] for a
 /// non-finite Jacobian at the converged point; [`Error::DimensionMismatch`] if the map's
 /// [`PoincareMap::coordinates`] do not match its dimension, or if `seed.len() != map.dim()`
 /// (`expected` the map's dimension, `found` the seed's length); integrator errors (a
