@@ -1019,18 +1019,21 @@ impl Hexapod {
     pub fn run(&self, opts: &RunOptions) -> Result<RunResult> {
         opts.validate()?;
         let x0 = self.initial_state(0.001)?;
-        if let Integrator::LinearlyImplicit { step } = opts.integrator {
-            let r = self.run_fixed_step(opts, step, &x0)?;
-            return Ok(self.assemble(
-                opts,
-                &x0,
-                r.samples,
-                r.outcome,
-                r.ledger_start,
-                r.ledger_end,
-                r.stats,
-            ));
-        }
+        let method = match opts.integrator {
+            Integrator::LinearlyImplicit { step } => {
+                let r = self.run_fixed_step(opts, step, &x0)?;
+                return Ok(self.assemble(
+                    opts,
+                    &x0,
+                    r.samples,
+                    r.outcome,
+                    r.ledger_start,
+                    r.ledger_end,
+                    r.stats,
+                ));
+            }
+            Integrator::Adaptive { method } => method,
+        };
         let n_samples = (opts.duration / opts.sample_dt).floor() as usize;
         let times: Vec<f64> = (1..=n_samples).map(|k| k as f64 * opts.sample_dt).collect();
         let so = SolverOptions::new(opts.rtol, opts.atol)?
@@ -1040,7 +1043,7 @@ impl Hexapod {
             hex: self,
             opts: *opts,
         };
-        let sol = solve(opts.method, self, 0.0, &x0, opts.duration, &ev, &so)?;
+        let sol = solve(method, self, 0.0, &x0, opts.duration, &ev, &so)?;
         let mut samples = vec![self.sample(0.0, &x0)];
         for (t, x) in sol.iter() {
             samples.push(self.sample(t, x));
@@ -1187,15 +1190,9 @@ pub struct RunOptions {
     pub settle: f64,
     /// Sampling interval of the recorded trajectory (s), default 0.005.
     pub sample_dt: f64,
-    /// Integration method, default [`Method::Dopri5`]. The stiff methods [`Method::Radau5`]
-    /// and [`Method::Bdf`] work with finite-difference Jacobians (one per n + 1 right-hand
-    /// sides) and are slower on these models (1 s of concept 1 at rtol 1e-5: Dopri5 2.2×,
-    /// Bdf 1.0×, Radau5 0.15× real time); [`Method::Rk4`] needs a fixed step, which this
-    /// options struct does not set, and is refused.
-    pub method: Method,
-    /// Which integrator runs: [`Integrator::Adaptive`] (default: `method` with `rtol`,
-    /// `atol`) or the fixed-step [`Integrator::LinearlyImplicit`]. Options serialised without
-    /// this field read back with the default.
+    /// Which integrator runs: [`Integrator::Adaptive`] (default: DOPRI5 with `rtol`, `atol`)
+    /// or the fixed-step [`Integrator::LinearlyImplicit`]. Options serialised without this
+    /// field read back with the default.
     #[cfg_attr(feature = "serde", serde(default))]
     pub integrator: Integrator,
     /// Relative tolerance, default 1e-5.
@@ -1236,8 +1233,7 @@ impl Default for RunOptions {
             duration: 4.0,
             settle: 1.5,
             sample_dt: 0.005,
-            method: Method::Dopri5,
-            integrator: Integrator::Adaptive,
+            integrator: Integrator::default(),
             rtol: 1e-5,
             atol: 1e-7,
             max_steps: 200_000,
@@ -1311,16 +1307,20 @@ impl RunOptions {
         in_range("max_tilt", self.max_tilt, 0.0, std::f64::consts::PI)?;
         positive("smooth_height_rms", self.smooth_height_rms)?;
         positive("smooth_pitch_rms", self.smooth_pitch_rms)?;
-        if let Integrator::LinearlyImplicit { step } = self.integrator {
-            positive("step", step)?;
-            in_range("step", step, 0.0, self.sample_dt)?;
-        }
-        if !matches!(self.method, Method::Dopri5 | Method::Radau5 | Method::Bdf) {
-            return Err(phs_core::Error::UnsupportedMethod {
-                method: self.method,
-                by: "Hexapod::run",
+        match self.integrator {
+            Integrator::LinearlyImplicit { step } => {
+                positive("step", step)?;
+                in_range("step", step, 0.0, self.sample_dt)?;
             }
-            .into());
+            Integrator::Adaptive { method } => {
+                if !matches!(method, Method::Dopri5 | Method::Radau5 | Method::Bdf) {
+                    return Err(phs_core::Error::UnsupportedMethod {
+                        method,
+                        by: "Hexapod::run",
+                    }
+                    .into());
+                }
+            }
         }
         Ok(())
     }
@@ -1333,12 +1333,18 @@ impl RunOptions {
 /// mass matrix and the hexapod's force structure (joint spring–dampers, servo gains, foot
 /// contacts through the foot Jacobians) and solved by one articulated-body pass, which an
 /// [`OdeSystem`] (a right-hand side and a dense Jacobian) does not expose.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Integrator {
-    /// The adaptive [`RunOptions::method`] with `rtol`, `atol` (default).
-    #[default]
-    Adaptive,
+    /// An adaptive method of phs-core with [`RunOptions::rtol`], [`RunOptions::atol`] (default:
+    /// [`Method::Dopri5`]). The stiff methods [`Method::Radau5`] and [`Method::Bdf`] work with
+    /// finite-difference Jacobians (one per n + 1 right-hand sides) and are slower on these
+    /// models (1 s of concept 1 at rtol 1e-5: Dopri5 2.2×, Bdf 1.0×, Radau5 0.15× real time);
+    /// [`Method::Rk4`] needs a fixed step and is refused (use `LinearlyImplicit`).
+    Adaptive {
+        /// The method.
+        method: Method,
+    },
     /// The two-stage Rosenbrock-W method ROS2 (second order, L-stable) with a fixed step:
     /// linearly implicit in the joint springs and dampers, the unsaturated servo gains, the
     /// stance feet's normal stiffness and damping and the friction (one articulated-body
@@ -1349,6 +1355,15 @@ pub enum Integrator {
         /// Largest step (s), in `(0, sample_dt]`.
         step: f64,
     },
+}
+
+impl Default for Integrator {
+    /// [`Integrator::Adaptive`] with [`Method::Dopri5`].
+    fn default() -> Self {
+        Self::Adaptive {
+            method: Method::Dopri5,
+        }
+    }
 }
 
 /// How a run ended.

@@ -233,7 +233,9 @@ fn run_with_bdf_closes_the_ledger_and_reports_its_work() {
         settle: 0.1,
         rtol: 1e-8,
         atol: 1e-10,
-        method: phs_core::ode::Method::Bdf,
+        integrator: hexapod_cpg::Integrator::Adaptive {
+            method: phs_core::ode::Method::Bdf,
+        },
         ..RunOptions::default()
     };
     let r = hex.run(&opts).unwrap();
@@ -255,7 +257,9 @@ fn run_with_bdf_closes_the_ledger_and_reports_its_work() {
     );
     assert_eq!(r.steps, r.stats.steps);
     let rk4 = RunOptions {
-        method: phs_core::ode::Method::Rk4,
+        integrator: hexapod_cpg::Integrator::Adaptive {
+            method: phs_core::ode::Method::Rk4,
+        },
         ..opts
     };
     assert!(matches!(
