@@ -162,3 +162,21 @@ proptest! {
         }
     }
 }
+
+/// A transient of any length is refused before the first stride when above the cap (it
+/// bounded nothing: `usize::MAX` strides would run for ever).
+#[test]
+fn find_cycle_refuses_an_unbounded_transient() {
+    let (w, seed) = walker_and_seed();
+    let opts = gait_limit_cycle::compliant::CompliantOptions::default();
+    for transient in [
+        gait_limit_cycle::compliant::MAX_TRANSIENT_STRIDES + 1,
+        usize::MAX,
+    ] {
+        let r = gait_limit_cycle::compliant::find_cycle(&w, &seed, transient, 1e-9, &opts);
+        assert!(
+            matches!(r, Err(Error::InvalidCount { count, .. }) if count == transient),
+            "{r:?}"
+        );
+    }
+}

@@ -179,7 +179,8 @@ impl CompliantWalker {
     /// [`Self::gait_at`] with options.
     ///
     /// # Errors
-    /// As [`Self::gait_at`]; [`Error::NonPositive`] for a bad `tol`.
+    /// As [`Self::gait_at`]; [`Error::NonPositive`] / [`Error::NonFinite`] for a bad `tol`;
+    /// [`Error::InvalidCount`] for a `transient` above [`super::MAX_TRANSIENT_STRIDES`].
     pub fn gait_at_with(&self, slope_rad: f64, opts: &GaitOptions) -> Result<CompliantGait> {
         let p = self.params().with_slope(slope_rad)?;
         let w = CompliantWalker::new(p);

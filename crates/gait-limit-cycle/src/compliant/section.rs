@@ -464,11 +464,16 @@ pub fn seed_from_rigid(walker: &CompliantWalker, rigid: &[f64]) -> Vec<f64> {
     w
 }
 
+/// Largest `transient` of [`find_cycle`]: 10 000 strides (about a minute of integration),
+/// far beyond the few dozen a gait needs to settle from the rigid seed.
+pub const MAX_TRANSIENT_STRIDES: usize = 10_000;
+
 /// Period-one gait: `transient` plain map iterations from `seed` (section coordinates), then
 /// safeguarded Newton ([`crate::find_fixed_point`]) with the Jacobian by sensitivities of
 /// [`CompliantMap::apply_with_sensitivity`] to the residual `tol`.
 ///
 /// # Errors
+/// [`crate::Error::InvalidCount`] for `transient` above [`MAX_TRANSIENT_STRIDES`];
 /// [`crate::Error::TrajectoryFailed`] if the walker falls during the transient or Newton;
 /// [`crate::Error::NoConvergence`]; integrator errors.
 pub fn find_cycle(
@@ -478,6 +483,14 @@ pub fn find_cycle(
     tol: f64,
     opts: &CompliantOptions,
 ) -> Result<CompliantCycle> {
+    if transient > MAX_TRANSIENT_STRIDES {
+        return Err(crate::Error::InvalidCount {
+            name: "transient strides",
+            count: transient,
+            min: 0,
+            max: MAX_TRANSIENT_STRIDES,
+        });
+    }
     let map = CompliantMap::full(walker, opts.clone());
     let mut z = seed.to_vec();
     for _ in 0..transient {
