@@ -73,7 +73,7 @@ pub enum Scaling {
 
 /// `(m / s, s)`, conditioned by `scaling` (see [`Scaling`]); `s = 1` when no division is made.
 /// `m` must be finite.
-pub fn condition(m: &DMatrix<f64>, scaling: Scaling) -> (DMatrix<f64>, f64) {
+pub(crate) fn condition(m: &DMatrix<f64>, scaling: Scaling) -> (DMatrix<f64>, f64) {
     let amax = m.amax();
     match scaling {
         Scaling::WhenExtreme => {
