@@ -1338,9 +1338,10 @@ impl RunOptions {
 pub enum Integrator {
     /// An adaptive method of phs-core with [`RunOptions::rtol`], [`RunOptions::atol`] (default:
     /// [`Method::Dopri5`]). The stiff methods [`Method::Radau5`] and [`Method::Bdf`] work with
-    /// finite-difference Jacobians (one per n + 1 right-hand sides) and are slower on these
-    /// models (1 s of concept 1 at rtol 1e-5: Dopri5 2.2×, Bdf 1.0×, Radau5 0.15× real time);
-    /// [`Method::Rk4`] needs a fixed step and is refused (use `LinearlyImplicit`).
+    /// finite-difference Jacobians (n + 1 right-hand sides each) and are slower than DOPRI5 on
+    /// these models; the measured real-time factors of DOPRI5 and of `LinearlyImplicit` are in
+    /// `docs/performance.md` ("Hexapod"). [`Method::Rk4`] needs a fixed step and is refused
+    /// (use `LinearlyImplicit`).
     Adaptive {
         /// The method.
         method: Method,
