@@ -6,10 +6,7 @@
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use hexapod_cpg::{
-    CpgCommand, CpgParams, Gait, Hexapod, HexapodParams, HipMap, Integrator, LegConcept,
-    OscillatorModel, RunOptions,
-};
+use hexapod_cpg::{Hexapod, Integrator, LegConcept, RunOptions};
 
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("hexapod_simulated_second");
@@ -17,14 +14,7 @@ fn bench(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(5))
         .warm_up_time(Duration::from_secs(1));
     for concept in LegConcept::ALL {
-        let hex = Hexapod::new(
-            HexapodParams::new(concept),
-            OscillatorModel::Phase,
-            CpgParams::default(),
-            CpgCommand::new(5.0, 0.35, Gait::Tripod).expect("valid command"),
-            HipMap::hexapod_default(),
-        )
-        .expect("valid hexapod");
+        let hex = Hexapod::preset(concept).expect("valid hexapod");
         let opts = RunOptions {
             duration: 1.0,
             settle: 0.5,

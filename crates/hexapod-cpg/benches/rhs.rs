@@ -5,9 +5,7 @@
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use hexapod_cpg::{
-    CpgCommand, CpgParams, Gait, Hexapod, HexapodParams, HipMap, LegConcept, OscillatorModel,
-};
+use hexapod_cpg::{Hexapod, LegConcept};
 use phs_core::ode::{Method, NoEvents, OdeSystem, SolverOptions, solve};
 use std::hint::black_box;
 
@@ -24,14 +22,7 @@ fn bench(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(3))
         .warm_up_time(Duration::from_millis(500));
     for concept in LegConcept::ALL {
-        let hex = Hexapod::new(
-            HexapodParams::new(concept),
-            OscillatorModel::Phase,
-            CpgParams::default(),
-            CpgCommand::new(5.0, 0.35, Gait::Tripod).expect("valid command"),
-            HipMap::hexapod_default(),
-        )
-        .expect("valid hexapod");
+        let hex = Hexapod::preset(concept).expect("valid hexapod");
         let x = running_state(&hex);
         let mut dx = vec![0.0; x.len()];
         let mut ws = OdeSystem::workspace(&hex);

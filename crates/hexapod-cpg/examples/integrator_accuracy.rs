@@ -10,10 +10,7 @@
 
 use std::time::Instant;
 
-use hexapod_cpg::{
-    CpgCommand, CpgParams, Gait, Hexapod, HexapodParams, HipMap, Integrator, LegConcept,
-    OscillatorModel, RunOptions, RunResult,
-};
+use hexapod_cpg::{Hexapod, HexapodParams, HipMap, Integrator, LegConcept, RunOptions, RunResult};
 
 fn timed(hex: &Hexapod, opts: &RunOptions) -> Result<(RunResult, f64), hexapod_cpg::Error> {
     // best of three: the wall time of a loaded machine only ever adds
@@ -49,11 +46,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "concept | integrator | v (m/s) | dv rel | W+/stance (J) | dW rel | residual/throughput | D_num/throughput | wall s per sim s | RTF | steps"
     );
     for concept in LegConcept::ALL {
-        let hex = Hexapod::new(
+        let hex = Hexapod::tripod(
             HexapodParams::new(concept),
-            OscillatorModel::Phase,
-            CpgParams::default(),
-            CpgCommand::new(freq, amp, Gait::Tripod)?,
+            freq,
+            amp,
             HipMap::hexapod_default(),
         )?;
         let reference = RunOptions {

@@ -18,8 +18,8 @@
 use std::io::Write;
 
 use hexapod_cpg::{
-    Base, Body, CpgCommand, CpgParams, Gait, Hexapod, HexapodParams, HipMap, JointKind,
-    JointSpring, LegConcept, Multibody, OscillatorModel, RigidInertia, mjcf_joint_name,
+    Base, Body, Hexapod, JointKind, JointSpring, LegConcept, Multibody, RigidInertia,
+    mjcf_joint_name,
 };
 use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3, Vector6};
 use serde_json::{Value, json};
@@ -137,13 +137,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let states: usize = args.get(2).map_or(Ok(8), |s| s.parse())?;
     let mut models: Vec<(String, String, Multibody)> = Vec::new();
     for concept in LegConcept::ALL {
-        let hex = Hexapod::new(
-            HexapodParams::new(concept),
-            OscillatorModel::Phase,
-            CpgParams::default(),
-            CpgCommand::new(5.0, 0.35, Gait::Tripod)?,
-            HipMap::hexapod_default(),
-        )?;
+        let hex = Hexapod::preset(concept)?;
         models.push((
             format!("hexapod concept {}", concept.number()),
             hex.to_mjcf(TIMESTEP)?,

@@ -10,10 +10,7 @@
 //!
 //! Without a path the JSON goes to standard output.
 
-use hexapod_cpg::{
-    CpgCommand, CpgParams, Gait, Hexapod, HexapodParams, HipMap, LEG_COUNT, Leg, LegConcept,
-    OscillatorModel, mjcf_body_name, mjcf_joint_name,
-};
+use hexapod_cpg::{Hexapod, LEG_COUNT, Leg, LegConcept, mjcf_body_name, mjcf_joint_name};
 use phs_core::ode::{Method, NoEvents, Record, SolverOptions, solve};
 use serde_json::{Value, json};
 
@@ -21,13 +18,7 @@ use serde_json::{Value, json};
 const TARGET_DT: f64 = 2.5e-4;
 
 fn model(concept: LegConcept, duration: f64) -> Result<Value, Box<dyn std::error::Error>> {
-    let hex = Hexapod::new(
-        HexapodParams::new(concept),
-        OscillatorModel::Phase,
-        CpgParams::default(),
-        CpgCommand::new(5.0, 0.35, Gait::Tripod)?,
-        HipMap::hexapod_default(),
-    )?;
+    let hex = Hexapod::preset(concept)?;
     let x0 = hex.initial_state(0.001)?;
     let range = hex.cpg_state_range();
     let n = (duration / TARGET_DT).round() as usize;

@@ -22,8 +22,7 @@
 use std::io::Write;
 
 use hexapod_cpg::{
-    Base, Body, CpgCommand, CpgParams, Expressed, Gait, Hexapod, HexapodParams, HipMap, JointKind,
-    JointSpring, LegConcept, Multibody, OscillatorModel, RigidInertia,
+    Base, Body, Expressed, Hexapod, JointKind, JointSpring, LegConcept, Multibody, RigidInertia,
 };
 use nalgebra::{Isometry3, Matrix3, Point3, Translation3, Unit, UnitQuaternion, Vector3, Vector6};
 use serde_json::{Value, json};
@@ -200,13 +199,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let states: usize = args.get(2).map_or(Ok(8), |s| s.parse())?;
     let mut models: Vec<(String, Multibody)> = Vec::new();
     for concept in LegConcept::ALL {
-        let hex = Hexapod::new(
-            HexapodParams::new(concept),
-            OscillatorModel::Phase,
-            CpgParams::default(),
-            CpgCommand::new(5.0, 0.35, Gait::Tripod)?,
-            HipMap::hexapod_default(),
-        )?;
+        let hex = Hexapod::preset(concept)?;
         models.push((
             format!("hexapod concept {}", concept.number()),
             hex.multibody().clone(),

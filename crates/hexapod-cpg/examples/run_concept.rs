@@ -10,10 +10,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use hexapod_cpg::{
-    CpgCommand, CpgParams, Gait, Hexapod, HexapodParams, HipMap, LegConcept, OscillatorModel,
-    RunOptions,
-};
+use hexapod_cpg::{Hexapod, HexapodParams, HipMap, LegConcept, RunOptions};
 
 fn write_atomic(path: &Path, contents: &str) -> std::io::Result<()> {
     let tmp = path.with_extension("csv.tmp");
@@ -41,11 +38,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let mut params = HexapodParams::new(concept);
     params.leg_stiffness = k_leg;
-    let hex = Hexapod::new(
+    let hex = Hexapod::tripod(
         params,
-        OscillatorModel::Phase,
-        CpgParams::default(),
-        CpgCommand::new(freq, 0.35, Gait::Tripod)?,
+        freq,
+        Hexapod::NOMINAL_AMPLITUDE_RAD,
         HipMap::hexapod_default(),
     )?;
     let opts = RunOptions {

@@ -548,6 +548,71 @@ impl Hexapod {
         })
     }
 
+    /// CPG frequency ν of the nominal tripod (Hz): [`Hexapod::preset`].
+    pub const NOMINAL_FREQUENCY_HZ: f64 = 5.0;
+    /// Fore-aft hip amplitude R of the nominal tripod (rad): [`Hexapod::preset`].
+    pub const NOMINAL_AMPLITUDE_RAD: f64 = 0.35;
+
+    /// The open-loop tripod the reproduction of report §2.3 runs: the hexapod with `params`,
+    /// phase oscillators ([`OscillatorModel::Phase`]) with [`CpgParams::default`], a
+    /// [`Gait::Tripod`](crate::Gait::Tripod) command at `frequency_hz` with fore-aft amplitude
+    /// `amplitude_rad`, and the hip map `map`. Every experiment of the reproduction builds its
+    /// hexapods this way, varying only these arguments.
+    ///
+    /// # Errors
+    /// As [`Hexapod::new`] and [`CpgCommand::new`].
+    ///
+    /// # Examples
+    /// ```
+    /// use hexapod_cpg::{Hexapod, HexapodParams, HipMap, LegConcept};
+    /// let mut p = HexapodParams::new(LegConcept::Insect);
+    /// p.leg_stiffness = 10_000.0;
+    /// let hex = Hexapod::tripod(p, 8.0, 0.35, HipMap::hexapod_default())?;
+    /// assert_eq!(hex.cpg().command().frequency_hz, 8.0);
+    /// # Ok::<(), hexapod_cpg::Error>(())
+    /// ```
+    pub fn tripod(
+        params: HexapodParams,
+        frequency_hz: f64,
+        amplitude_rad: f64,
+        map: HipMap,
+    ) -> Result<Self> {
+        Self::new(
+            params,
+            OscillatorModel::Phase,
+            CpgParams::default(),
+            CpgCommand::new(frequency_hz, amplitude_rad, crate::Gait::Tripod)?,
+            map,
+        )
+    }
+
+    /// The nominal configuration of leg concept `concept` (1, 2 or 3 of report §2.3.2) as the
+    /// reproduction's single tripod runs use it: [`HexapodParams::new`] (k_leg = 3000 N/m),
+    /// an open-loop tripod of phase oscillators at ν = [`Hexapod::NOMINAL_FREQUENCY_HZ`] with
+    /// R = [`Hexapod::NOMINAL_AMPLITUDE_RAD`] and [`HipMap::hexapod_default`]
+    /// ([`Hexapod::tripod`]). The benchmarks, the peer exports and the accuracy study run
+    /// this configuration.
+    ///
+    /// # Errors
+    /// None for the built-in parameters (the `Result` is that of [`Hexapod::new`]).
+    ///
+    /// # Examples
+    /// ```
+    /// use hexapod_cpg::{Hexapod, LegConcept};
+    /// let hex = Hexapod::preset(LegConcept::Slip)?;
+    /// approx::assert_relative_eq!(hex.mass(), 3.0, epsilon = 1e-12);
+    /// assert_eq!(hex.params().leg_stiffness, 3000.0);
+    /// # Ok::<(), hexapod_cpg::Error>(())
+    /// ```
+    pub fn preset(concept: LegConcept) -> Result<Self> {
+        Self::tripod(
+            HexapodParams::new(concept),
+            Self::NOMINAL_FREQUENCY_HZ,
+            Self::NOMINAL_AMPLITUDE_RAD,
+            HipMap::hexapod_default(),
+        )
+    }
+
     /// The parameters.
     pub fn params(&self) -> &HexapodParams {
         &self.params

@@ -7,10 +7,7 @@
 //! * `try_kinematics`, `try_passive_torques`, `try_forward_dynamics`, `Hexapod::try_feet`,
 //!   `try_hip_targets`, `try_ledger`: a state of the wrong length is an `Error::DimensionMismatch`.
 
-use hexapod_cpg::{
-    CpgCommand, CpgParams, Error, Gait, Hexapod, HexapodParams, HipMap, LegConcept,
-    OscillatorModel, RunOptions,
-};
+use hexapod_cpg::{Error, Hexapod, HexapodParams, HipMap, LegConcept, RunOptions};
 use nalgebra::Vector6;
 use phs_core::ode::OdeSystem;
 use proptest::prelude::*;
@@ -29,11 +26,10 @@ fn config(cases: u32) -> ProptestConfig {
 fn hexapod(concept: LegConcept, leg_stiffness: f64) -> Hexapod {
     let mut p = HexapodParams::new(concept);
     p.leg_stiffness = leg_stiffness;
-    Hexapod::new(
+    Hexapod::tripod(
         p,
-        OscillatorModel::Phase,
-        CpgParams::default(),
-        CpgCommand::new(5.0, 0.35, Gait::Tripod).unwrap(),
+        Hexapod::NOMINAL_FREQUENCY_HZ,
+        Hexapod::NOMINAL_AMPLITUDE_RAD,
         HipMap::hexapod_default(),
     )
     .unwrap()

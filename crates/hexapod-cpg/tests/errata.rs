@@ -4,20 +4,16 @@
 //! is recomputed from the built model's kinematics and spring constants, not from the constants
 //! the documents quote.
 
-use hexapod_cpg::{
-    CpgCommand, CpgParams, Gait, Hexapod, HexapodParams, HipMap, JointKind, Leg, LegConcept,
-    OscillatorModel,
-};
+use hexapod_cpg::{Hexapod, HexapodParams, HipMap, JointKind, Leg, LegConcept};
 use nalgebra::{Isometry3, Vector3};
 
 fn hexapod(concept: LegConcept, k_leg: f64) -> Hexapod {
     let mut p = HexapodParams::new(concept);
     p.leg_stiffness = k_leg;
-    Hexapod::new(
+    Hexapod::tripod(
         p,
-        OscillatorModel::Phase,
-        CpgParams::default(),
-        CpgCommand::new(6.0, 0.35, Gait::Tripod).expect("a valid tripod command"),
+        6.0,
+        Hexapod::NOMINAL_AMPLITUDE_RAD,
         HipMap::hexapod_default(),
     )
     .expect("the default hexapod builds")

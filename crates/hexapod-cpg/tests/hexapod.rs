@@ -2,8 +2,7 @@
 //! typed outcomes, typed errors for bad parameters.
 
 use hexapod_cpg::{
-    CpgCommand, CpgParams, Error, FallCause, Gait, Hexapod, HexapodParams, HipMap, LegConcept,
-    OscillatorModel, RunOptions, RunOutcome,
+    Error, FallCause, Hexapod, HexapodParams, HipMap, LegConcept, RunOptions, RunOutcome,
 };
 
 /// Ledger residual relative to the energy throughput (actuator work + dissipation): DOPRI5 at
@@ -13,11 +12,10 @@ use hexapod_cpg::{
 const LEDGER_RTOL: f64 = 1e-6;
 
 fn build(p: HexapodParams, freq: f64) -> Result<Hexapod, Error> {
-    Hexapod::new(
+    Hexapod::tripod(
         p,
-        OscillatorModel::Phase,
-        CpgParams::default(),
-        CpgCommand::new(freq, 0.35, Gait::Tripod)?,
+        freq,
+        Hexapod::NOMINAL_AMPLITUDE_RAD,
         HipMap::hexapod_default(),
     )
 }

@@ -3,10 +3,7 @@
 //! its numerical-dissipation line, that line's decrease with the step, its work counters,
 //! determinism and option checks.
 
-use hexapod_cpg::{
-    CpgCommand, CpgParams, Error, Gait, Hexapod, HexapodParams, HipMap, Integrator, LegConcept,
-    OscillatorModel, RunOptions, RunResult,
-};
+use hexapod_cpg::{Error, Hexapod, Integrator, LegConcept, RunOptions, RunResult};
 
 /// The accuracy requirement: forward velocity and positive actuator work per stance within
 /// 1 % of the reference.
@@ -25,14 +22,7 @@ const HALVING_GAIN_MIN: f64 = 2.0;
 const STEP: f64 = 2.5e-4;
 
 fn hexapod(concept: LegConcept) -> Hexapod {
-    Hexapod::new(
-        HexapodParams::new(concept),
-        OscillatorModel::Phase,
-        CpgParams::default(),
-        CpgCommand::new(5.0, 0.35, Gait::Tripod).unwrap(),
-        HipMap::hexapod_default(),
-    )
-    .unwrap()
+    Hexapod::preset(concept).unwrap()
 }
 
 /// 1.2 s with a 0.6 s window: five gait cycles, three measured.

@@ -6,9 +6,8 @@
 use std::collections::BTreeMap;
 
 use hexapod_cpg::{
-    Base, Body, CpgCommand, CpgParams, Error, Gait, Hexapod, HexapodParams, HipMap, JointKind,
-    JointSpring, LegConcept, Multibody, OscillatorModel, RigidInertia, mjcf_body_name,
-    mjcf_joint_name,
+    Base, Body, Error, Hexapod, JointKind, JointSpring, LegConcept, Multibody, RigidInertia,
+    mjcf_body_name, mjcf_joint_name,
 };
 use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 
@@ -176,14 +175,7 @@ fn parse(doc: &str) -> Result<Element, String> {
 }
 
 fn hexapod(concept: LegConcept) -> Hexapod {
-    Hexapod::new(
-        HexapodParams::new(concept),
-        OscillatorModel::Phase,
-        CpgParams::default(),
-        CpgCommand::new(5.0, 0.35, Gait::Tripod).unwrap(),
-        HipMap::hexapod_default(),
-    )
-    .unwrap()
+    Hexapod::preset(concept).unwrap()
 }
 
 /// A fixed-base tree with two branches, rotated frames, an oblique prismatic joint and springs.

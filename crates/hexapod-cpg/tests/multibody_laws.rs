@@ -6,9 +6,8 @@
 //! dE/dt = vᵀ τ; the hexapod's force accessors against its right-hand side; typed size errors.
 
 use hexapod_cpg::{
-    Base, Body, CpgCommand, CpgParams, Error, Expressed, Gait, Hexapod, HexapodParams, HipMap,
-    JointKind, JointRole, JointSpring, LEG_COUNT, Leg, LegConcept, Multibody, OscillatorModel,
-    RigidInertia,
+    Base, Body, Error, Expressed, Hexapod, JointKind, JointRole, JointSpring, LEG_COUNT, Leg,
+    LegConcept, Multibody, RigidInertia,
 };
 use nalgebra::{
     DMatrix, DVector, Isometry3, Matrix3, Point3, Translation3, Unit, UnitQuaternion, Vector3,
@@ -38,14 +37,7 @@ const H: f64 = 1e-5;
 use phs_core::rng::SeededRng as Rng;
 
 fn hexapod(concept: LegConcept) -> Hexapod {
-    Hexapod::new(
-        HexapodParams::new(concept),
-        OscillatorModel::Phase,
-        CpgParams::default(),
-        CpgCommand::new(5.0, 0.35, Gait::Tripod).unwrap(),
-        HipMap::hexapod_default(),
-    )
-    .unwrap()
+    Hexapod::preset(concept).unwrap()
 }
 
 /// A floating box with a branched chain of revolute and prismatic joints whose frames are

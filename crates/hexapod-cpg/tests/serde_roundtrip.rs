@@ -4,8 +4,7 @@
 #![cfg(feature = "serde")]
 
 use hexapod_cpg::{
-    CpgCommand, CpgParams, Gait, Hexapod, HexapodParams, HipMap, LegConcept, OscillatorModel,
-    RunOptions, RunResult,
+    CpgCommand, CpgParams, Gait, Hexapod, HexapodParams, HipMap, LegConcept, RunOptions, RunResult,
 };
 
 /// Serialize to JSON text and read it back.
@@ -33,14 +32,7 @@ fn presets_round_trip() {
 
 #[test]
 fn run_result_round_trips() {
-    let hex = Hexapod::new(
-        HexapodParams::new(LegConcept::Slip),
-        OscillatorModel::Phase,
-        CpgParams::default(),
-        CpgCommand::new(5.0, 0.35, Gait::Tripod).unwrap(),
-        HipMap::hexapod_default(),
-    )
-    .unwrap();
+    let hex = Hexapod::preset(LegConcept::Slip).unwrap();
     let opts = RunOptions {
         duration: 0.4,
         settle: 0.2,

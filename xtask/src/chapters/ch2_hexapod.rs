@@ -46,11 +46,12 @@ pub fn experiments() -> Vec<Experiment> {
     ]
 }
 
-/// Nominal tripod amplitude of the fore-aft hip angle (rad).
-pub(super) const AMPLITUDE: f64 = 0.35;
-/// Nominal leg stiffness (N/m) and CPG frequency (Hz) of the single tripod runs.
+/// Nominal tripod amplitude of the fore-aft hip angle (rad): `Hexapod::preset`'s.
+pub(super) const AMPLITUDE: f64 = Hexapod::NOMINAL_AMPLITUDE_RAD;
+/// Nominal leg stiffness (N/m) and CPG frequency (Hz) of the single tripod runs:
+/// `Hexapod::preset`'s.
 pub(super) const NOMINAL_K: f64 = 3000.0;
-pub(super) const NOMINAL_F: f64 = 5.0;
+pub(super) const NOMINAL_F: f64 = Hexapod::NOMINAL_FREQUENCY_HZ;
 
 /// The gait and leg parameters an experiment varies; everything else is the crate default
 /// (`HexapodParams::new`, `CpgParams::default`, `HipMap::hexapod_default`).
@@ -107,13 +108,7 @@ impl Design {
             lift_ratio: self.lift_ratio,
             ..HipMap::hexapod_default()
         };
-        Hexapod::new(
-            p,
-            OscillatorModel::Phase,
-            CpgParams::default(),
-            CpgCommand::new(self.frequency, self.amplitude, Gait::Tripod)?,
-            map,
-        )
+        Hexapod::tripod(p, self.frequency, self.amplitude, map)
     }
 }
 

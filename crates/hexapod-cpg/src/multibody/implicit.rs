@@ -157,7 +157,7 @@ mod tests {
 
     use super::*;
     use crate::multibody::Expressed;
-    use crate::{CpgCommand, CpgParams, Gait, Hexapod, HexapodParams, HipMap, LegConcept};
+    use crate::{Hexapod, LegConcept};
 
     /// Dense LU of a ≤ 60 × 60 well-conditioned matrix against the O(n) recursion: round-off.
     const SOLVE_TOL: f64 = 1e-10;
@@ -165,14 +165,7 @@ mod tests {
     #[test]
     fn augmented_solve_matches_the_dense_matrix() {
         for concept in LegConcept::ALL {
-            let hex = Hexapod::new(
-                HexapodParams::new(concept),
-                crate::OscillatorModel::Phase,
-                CpgParams::default(),
-                CpgCommand::new(5.0, 0.35, Gait::Tripod).unwrap(),
-                HipMap::hexapod_default(),
-            )
-            .unwrap();
+            let hex = Hexapod::preset(concept).unwrap();
             let mb = hex.multibody();
             let (nq, nv, n) = (mb.nq(), mb.nv(), mb.joint_count());
             // a non-trivial configuration: every joint moved, base tilted
