@@ -7,7 +7,7 @@ use nalgebra::{
 };
 use phs_core::linalg::{self, Scaling};
 use phs_core::ode::OdeSystem;
-use screw_zmp::{adjoint_matrix, coadjoint_matrix};
+use screw_zmp::coadjoint_matrix;
 
 use crate::error::{finite, non_negative, positive};
 use crate::{Error, Result};
@@ -271,8 +271,10 @@ pub enum Base {
 /// ```
 ///
 /// Spatial vectors are angular first (twist `(ω; v)`, wrench `(m; f)`), expressed in body
-/// coordinates at the body origin; transforms are screw-zmp's [`adjoint_matrix`] (twists) and
-/// [`coadjoint_matrix`] (wrenches). The forward dynamics is the articulated-body algorithm
+/// coordinates at the body origin; the parent → body transforms are screw-zmp's
+/// [`adjoint_matrix`](screw_zmp::adjoint_matrix) (twists) and its transpose (wrenches), applied
+/// as rotations and cross products rather than 6 × 6 products (tested against the dense
+/// matrices). The forward dynamics is the articulated-body algorithm
 /// (Featherstone, *Rigid Body Dynamics Algorithms*, Springer 2008, Table 7.1, with the floating
 /// base of Sec. 9.3): O(n), exact for any tree. Gravity acts as an external wrench on every body.
 /// Every body has positive mass and a positive-definite inertia, so every articulated inertia
@@ -308,7 +310,7 @@ pub struct Kinematics {
     pub twist: Vec<Vector6<f64>>,
     /// `Ad(X_iλ)`, the parent → body twist transform of every body (identity for the base),
     /// computed once here and reused by the dynamics of the same state.
-    pub(crate) xm: Vec<Matrix6<f64>>,
+    pub(crate) xm: Vec<SpatialTransform>,
 }
 
 impl Multibody {
@@ -465,6 +467,26 @@ impl Multibody {
         }
     }
 
+    /// `m S_i` for a 6 × 6 `m` (S_i has one non-zero 3-block, the axis: 18 products, not 36).
+    pub(crate) fn times_subspace(&self, i: usize, m: &Matrix6<f64>) -> Vector6<f64> {
+        let b = &self.bodies[i - 1];
+        let a = b.axis.into_inner();
+        match b.kind {
+            JointKind::Revolute => m.fixed_columns::<3>(0) * a,
+            JointKind::Prismatic => m.fixed_columns::<3>(3) * a,
+        }
+    }
+
+    /// `S_iᵀ v` of a 6-vector.
+    pub(crate) fn subspace_dot(&self, i: usize, v: &Vector6<f64>) -> f64 {
+        let b = &self.bodies[i - 1];
+        let a = b.axis.into_inner();
+        match b.kind {
+            JointKind::Revolute => a.dot(&v.fixed_rows::<3>(0)),
+            JointKind::Prismatic => a.dot(&v.fixed_rows::<3>(3)),
+        }
+    }
+
     /// Base pose from the position vector (identity if fixed). The quaternion is normalised.
     pub fn base_pose(&self, pos: &[f64]) -> Isometry3<f64> {
         if self.is_floating() {
@@ -508,7 +530,7 @@ impl Multibody {
         pose.clear();
         twist.clear();
         xm.clear();
-        xm.push(Matrix6::identity());
+        xm.push(SpatialTransform::IDENTITY);
         pose.push(self.base_pose(pos));
         twist.push(if self.is_floating() {
             Vector6::from_column_slice(&vel[0..6])
@@ -518,10 +540,10 @@ impl Multibody {
         for i in 1..=n {
             let b = &self.bodies[i - 1];
             let x_pi = self.joint_pose(i, pos[jo + i - 1]);
-            let m = adjoint_matrix(&x_pi.inverse());
+            let m = SpatialTransform::from_pose(&x_pi);
             let p = pose[b.parent] * x_pi;
             pose.push(p);
-            let v = m * twist[b.parent] + self.motion_subspace(i) * vel[jv + i - 1];
+            let v = m.motion(&twist[b.parent]) + self.motion_subspace(i) * vel[jv + i - 1];
             twist.push(v);
             xm.push(m);
         }
@@ -712,7 +734,7 @@ impl Multibody {
             u,
             a,
         } = s;
-        let xm: &[Matrix6<f64>] = if kin.xm.len() == n + 1 {
+        let xm: &[SpatialTransform] = if kin.xm.len() == n + 1 {
             &kin.xm
         } else {
             xm_own
@@ -743,15 +765,15 @@ impl Multibody {
         u.clear();
         u.resize(n + 1, 0.0);
         for i in (1..=n).rev() {
-            let s = self.motion_subspace(i);
-            let ui = ia[i] * s;
-            let di = s.dot(&ui);
-            let uu = tau[i - 1] - s.dot(&pa[i]);
-            let i_a = ia[i] - ui * ui.transpose() / di;
-            let p_a = pa[i] + i_a * c[i] + ui * (uu / di);
+            let ui = self.times_subspace(i, &ia[i]);
+            let di = self.subspace_dot(i, &ui);
+            let uu = tau[i - 1] - self.subspace_dot(i, &pa[i]);
+            let w = ui / di;
+            let i_a = ia[i] - ui * w.transpose();
+            let p_a = pa[i] + i_a * c[i] + w * uu;
             let parent = self.bodies[i - 1].parent;
-            ia[parent] += xm[i].transpose() * i_a * xm[i];
-            pa[parent] += xm[i].transpose() * p_a;
+            xm[i].add_congruence(&i_a, true, &mut ia[parent]);
+            pa[parent] += xm[i].force_to_parent(&p_a);
             u_vec[i] = ui;
             d[i] = di;
             u[i] = uu;
@@ -773,7 +795,7 @@ impl Multibody {
         for i in 1..=n {
             let parent = self.bodies[i - 1].parent;
             let s = self.motion_subspace(i);
-            let ap = xm[i] * a[parent] + c[i];
+            let ap = xm[i].motion(&a[parent]) + c[i];
             let qdd = (u[i] - u_vec[i].dot(&ap)) / d[i];
             a[i] = ap + s * qdd;
             acc[jv + i - 1] = qdd;
@@ -856,7 +878,7 @@ impl OdeSystem for Multibody {
 /// workspace is used.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct AbaScratch {
-    xm: Vec<Matrix6<f64>>,
+    xm: Vec<SpatialTransform>,
     ia: Vec<Matrix6<f64>>,
     pa: Vec<Vector6<f64>>,
     c: Vec<Vector6<f64>>,
@@ -888,4 +910,181 @@ fn cross_force(v: &Vector6<f64>, f: &Vector6<f64>) -> Vector6<f64> {
     let a = w.cross(&fm) + u.cross(&ff);
     let b = w.cross(&ff);
     Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
+}
+
+/// The parent → body transform of twists of one joint, `X = Ad(X_PB⁻¹) = [E 0; −E[r] E]`
+/// (angular first; Featherstone 2008, eq. 2.24): `E = R_PBᵀ` rotates parent coordinates into
+/// body coordinates and `r = p_PB` is the body origin in parent coordinates. Applied as a
+/// rotation and cross products (Featherstone's "PlX" form, as Pinocchio's `SE3::act`) instead
+/// of a dense 6 × 6 product: a twist costs 24 multiplications instead of 36, the congruence
+/// `Xᵀ I X` of an articulated inertia 3 × 3 block products instead of two 6 × 6 products, and
+/// a transform without rotation (a prismatic joint on an unrotated placement) skips the
+/// rotations altogether.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct SpatialTransform {
+    /// `E = R_PBᵀ` (parent → body coordinates).
+    e: Matrix3<f64>,
+    /// `r = p_PB` (m, parent coordinates).
+    r: Vector3<f64>,
+    /// `false` when `E` is exactly the identity.
+    rotates: bool,
+}
+
+impl SpatialTransform {
+    /// The identity (the base's entry).
+    pub(crate) const IDENTITY: Self = Self {
+        e: Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
+        r: Vector3::new(0.0, 0.0, 0.0),
+        rotates: false,
+    };
+
+    /// The transform of body frame B placed at `x_pb` (`X_PB`) in its parent P.
+    pub(crate) fn from_pose(x_pb: &Isometry3<f64>) -> Self {
+        let q = x_pb.rotation;
+        let rotates = !(q.i == 0.0 && q.j == 0.0 && q.k == 0.0);
+        Self {
+            e: if rotates {
+                q.to_rotation_matrix().into_inner().transpose()
+            } else {
+                Matrix3::identity()
+            },
+            r: x_pb.translation.vector,
+            rotates,
+        }
+    }
+
+    /// `Eᵀ b` (body → parent axes) of a 3-vector.
+    fn back(&self, b: Vector3<f64>) -> Vector3<f64> {
+        if self.rotates { self.e.tr_mul(&b) } else { b }
+    }
+
+    /// `E a` (parent → body axes) of a 3-vector.
+    fn fwd(&self, a: Vector3<f64>) -> Vector3<f64> {
+        if self.rotates { self.e * a } else { a }
+    }
+
+    /// `X m` of a motion vector (a twist or spatial acceleration) in parent coordinates:
+    /// `(E ω; E (v − r × ω))`.
+    pub(crate) fn motion(&self, m: &Vector6<f64>) -> Vector6<f64> {
+        let w = Vector3::new(m[0], m[1], m[2]);
+        let v = Vector3::new(m[3], m[4], m[5]);
+        let w2 = self.fwd(w);
+        let v2 = self.fwd(v - self.r.cross(&w));
+        Vector6::new(w2.x, w2.y, w2.z, v2.x, v2.y, v2.z)
+    }
+
+    /// `Xᵀ f` of a force vector (a wrench `(n; f)` in body coordinates about the body origin)
+    /// into parent coordinates about the parent origin: `(Eᵀ n + r × Eᵀ f; Eᵀ f)`.
+    pub(crate) fn force_to_parent(&self, f: &Vector6<f64>) -> Vector6<f64> {
+        let n = self.back(Vector3::new(f[0], f[1], f[2]));
+        let g = self.back(Vector3::new(f[3], f[4], f[5]));
+        let n = n + self.r.cross(&g);
+        Vector6::new(n.x, n.y, n.z, g.x, g.y, g.z)
+    }
+
+    /// `out += Xᵀ m X` for a 6 × 6 `m` in body coordinates (an inertia, or an unsymmetric
+    /// iteration matrix), with `m = [A B; C D]` in 3 × 3 blocks: rotate the blocks
+    /// (`A' = Eᵀ A E`, …), then shift by `T = [1 0; −[r] 1]`:
+    ///
+    /// ```text
+    /// Xᵀ m X = [ A' − B'[r] + [r] K    B' + [r] D' ]      K = C' − D'[r]
+    ///          [ K                     D'          ]
+    /// ```
+    ///
+    /// With `symmetric` the caller asserts `m = mᵀ` (an articulated inertia): `C' = B'ᵀ` and
+    /// the upper-right block is `Kᵀ`, and the result is exactly symmetric.
+    pub(crate) fn add_congruence(&self, m: &Matrix6<f64>, symmetric: bool, out: &mut Matrix6<f64>) {
+        let rot = |b: Matrix3<f64>| {
+            if self.rotates {
+                self.e.tr_mul(&(b * self.e))
+            } else {
+                b
+            }
+        };
+        let a = rot(m.fixed_view::<3, 3>(0, 0).into_owned());
+        let b = rot(m.fixed_view::<3, 3>(0, 3).into_owned());
+        let d = rot(m.fixed_view::<3, 3>(3, 3).into_owned());
+        let c = if symmetric {
+            b.transpose()
+        } else {
+            rot(m.fixed_view::<3, 3>(3, 0).into_owned())
+        };
+        let rx = skew(&self.r);
+        let k = c - d * rx;
+        let tl = a - b * rx + rx * k;
+        let tr = if symmetric { k.transpose() } else { b + rx * d };
+        // symmetric: the two triangles of A' − B'[r] + [r]K and of D' agree to round-off;
+        // store their means
+        let (tl, d) = if symmetric {
+            ((tl + tl.transpose()) * 0.5, (d + d.transpose()) * 0.5)
+        } else {
+            (tl, d)
+        };
+        for (i0, j0, blk) in [(0, 0, &tl), (0, 3, &tr), (3, 0, &k), (3, 3, &d)] {
+            let mut v = out.fixed_view_mut::<3, 3>(i0, j0);
+            v += blk;
+        }
+    }
+
+    /// The dense 6 × 6 matrix `X` (for tests against screw-zmp's `adjoint_matrix`).
+    #[cfg(test)]
+    pub(crate) fn matrix(&self) -> Matrix6<f64> {
+        let mut x = Matrix6::zeros();
+        x.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.e);
+        x.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.e);
+        x.fixed_view_mut::<3, 3>(3, 0)
+            .copy_from(&(-(self.e * skew(&self.r))));
+        x
+    }
+}
+
+#[cfg(test)]
+mod transform_tests {
+    use nalgebra::{Isometry3, Matrix6, Translation3, UnitQuaternion, Vector3, Vector6};
+    use screw_zmp::adjoint_matrix;
+
+    use super::SpatialTransform;
+
+    /// Structured against dense products of ≤ 6 terms of O(1) magnitude: round-off.
+    const TOL: f64 = 1e-13;
+
+    fn poses() -> Vec<Isometry3<f64>> {
+        vec![
+            Isometry3::from_parts(
+                Translation3::new(0.1, -0.25, 0.4),
+                UnitQuaternion::from_euler_angles(0.3, -1.1, 2.0),
+            ),
+            // no rotation: the shortcut without E
+            Isometry3::from_parts(Translation3::new(-0.3, 0.2, 0.05), UnitQuaternion::identity()),
+            Isometry3::from_parts(
+                Translation3::new(0.0, 0.0, 0.0),
+                UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.7),
+            ),
+        ]
+    }
+
+    fn matrix(k: f64) -> Matrix6<f64> {
+        Matrix6::from_fn(|i, j| ((i * 7 + j * 3) as f64 * k).sin())
+    }
+
+    #[test]
+    fn structured_products_match_the_dense_adjoint() {
+        let v = Vector6::new(0.3, -0.2, 0.9, 1.1, -0.4, 0.25);
+        for x_pb in poses() {
+            let t = SpatialTransform::from_pose(&x_pb);
+            let dense = adjoint_matrix(&x_pb.inverse());
+            assert!((t.matrix() - dense).amax() < TOL);
+            assert!((t.motion(&v) - dense * v).amax() < TOL);
+            assert!((t.force_to_parent(&v) - dense.transpose() * v).amax() < TOL);
+            // unsymmetric and symmetric congruences, added to a non-zero target
+            let m = matrix(0.37);
+            let s = m + m.transpose();
+            for (m, symmetric) in [(m, false), (s, true)] {
+                let mut out = matrix(0.11);
+                t.add_congruence(&m, symmetric, &mut out);
+                let expected = matrix(0.11) + dense.transpose() * m * dense;
+                assert!((out - expected).amax() < TOL * 10.0);
+            }
+        }
+    }
 }

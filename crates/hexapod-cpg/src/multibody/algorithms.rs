@@ -7,10 +7,10 @@ use nalgebra::{
     DMatrix, DVector, Isometry3, Matrix3xX, Matrix6, Matrix6xX, Point3, Translation3,
     UnitQuaternion, Vector3, Vector6,
 };
-use screw_zmp::adjoint_matrix;
 
 use super::{
-    AbaScratch, Base, Body, Kinematics, Multibody, RigidInertia, cross_force, cross_motion,
+    AbaScratch, Base, Body, Kinematics, Multibody, RigidInertia, SpatialTransform, cross_force,
+    cross_motion,
 };
 use crate::{Error, Result};
 
@@ -59,7 +59,7 @@ impl Energy {
 #[derive(Clone, Debug, Default)]
 pub struct DynamicsWorkspace {
     pub(crate) kin: Kinematics,
-    xm: Vec<Matrix6<f64>>,
+    xm: Vec<SpatialTransform>,
     ic: Vec<Matrix6<f64>>,
     a: Vec<Vector6<f64>>,
     f: Vec<Vector6<f64>>,
@@ -266,13 +266,13 @@ impl Multibody {
     }
 
     /// `Ad(X_iλ)` for every body (identity for the base) into `xm`.
-    pub(super) fn joint_transforms(&self, pos: &[f64], xm: &mut Vec<Matrix6<f64>>) {
+    pub(super) fn joint_transforms(&self, pos: &[f64], xm: &mut Vec<SpatialTransform>) {
         let jo = self.joint_offset();
         xm.clear();
-        xm.push(Matrix6::identity());
+        xm.push(SpatialTransform::IDENTITY);
         for i in 1..self.body_count() {
-            xm.push(adjoint_matrix(
-                &self.joint_pose(i, pos[jo + i - 1]).inverse(),
+            xm.push(SpatialTransform::from_pose(
+                &self.joint_pose(i, pos[jo + i - 1]),
             ));
         }
     }
@@ -315,8 +315,8 @@ impl Multibody {
         ic.clear();
         ic.extend_from_slice(&self.spatial);
         for i in (1..=n).rev() {
-            let add = xm[i].transpose() * ic[i] * xm[i];
-            ic[self.bodies[i - 1].parent] += add;
+            let (lo, hi) = ic.split_at_mut(i);
+            xm[i].add_congruence(&hi[0], true, &mut lo[self.bodies[i - 1].parent]);
         }
         m.fill(0.0);
         if self.is_floating() {
@@ -331,7 +331,7 @@ impl Multibody {
             m[(ci, ci)] = self.motion_subspace(i).dot(&f);
             let mut j = i;
             loop {
-                f = xm[j].transpose() * f;
+                f = xm[j].force_to_parent(&f);
                 j = self.bodies[j - 1].parent;
                 if j == 0 {
                     if self.is_floating() {
@@ -421,7 +421,7 @@ impl Multibody {
         });
         for i in 1..=n {
             let s = self.motion_subspace(i);
-            let ai = xm[i] * a[self.bodies[i - 1].parent]
+            let ai = xm[i].motion(&a[self.bodies[i - 1].parent])
                 + s * acc[jv + i - 1]
                 + cross_motion(&kin.twist[i], &(s * vel[jv + i - 1]));
             a.push(ai);
@@ -442,7 +442,7 @@ impl Multibody {
         }
         for i in (1..=n).rev() {
             tau[jv + i - 1] = self.motion_subspace(i).dot(&f[i]);
-            let up = xm[i].transpose() * f[i];
+            let up = xm[i].force_to_parent(&f[i]);
             f[self.bodies[i - 1].parent] += up;
         }
         if self.is_floating() {

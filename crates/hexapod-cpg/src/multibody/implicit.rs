@@ -61,13 +61,12 @@ impl Multibody {
         d.clear();
         d.resize(n + 1, 0.0);
         for i in (1..=n).rev() {
-            let sv = self.motion_subspace(i);
-            let ui = ia[i] * sv;
-            let ri = ia[i].tr_mul(&sv);
-            let di = sv.dot(&ui) + added_joint[i - 1];
-            let i_a = ia[i] - ui * ri.transpose() / di;
+            let ui = self.times_subspace(i, &ia[i]);
+            let ri = self.times_subspace(i, &ia[i].transpose());
+            let di = self.subspace_dot(i, &ui) + added_joint[i - 1];
+            let i_a = ia[i] - (ui / di) * ri.transpose();
             let parent = self.bodies[i - 1].parent;
-            ia[parent] += xm[i].transpose() * i_a * xm[i];
+            xm[i].add_congruence(&i_a, false, &mut ia[parent]);
             u_vec[i] = ui;
             u_row[i] = ri;
             d[i] = di;
@@ -105,11 +104,10 @@ impl Multibody {
         u.clear();
         u.resize(n + 1, 0.0);
         for i in (1..=n).rev() {
-            let sv = self.motion_subspace(i);
-            let uu = tau[i - 1] - sv.dot(&pa[i]);
+            let uu = tau[i - 1] - self.subspace_dot(i, &pa[i]);
             let p_a = pa[i] + u_vec[i] * (uu / d[i]);
             let parent = self.bodies[i - 1].parent;
-            pa[parent] += xm[i].transpose() * p_a;
+            pa[parent] += xm[i].force_to_parent(&p_a);
             u[i] = uu;
         }
         a.clear();
@@ -126,7 +124,7 @@ impl Multibody {
         }
         for i in 1..=n {
             let parent = self.bodies[i - 1].parent;
-            let ap = xm[i] * a[parent];
+            let ap = xm[i].motion(&a[parent]);
             let qdd = (u[i] - u_row[i].dot(&ap)) / d[i];
             a[i] = ap + self.motion_subspace(i) * qdd;
             x[jv + i - 1] = qdd;
@@ -144,7 +142,7 @@ impl Multibody {
             Vector6::zeros()
         });
         for i in 1..=self.joint_count() {
-            let t = kin.xm[i] * out[self.bodies[i - 1].parent]
+            let t = kin.xm[i].motion(&out[self.bodies[i - 1].parent])
                 + self.motion_subspace(i) * v[jv + i - 1];
             out.push(t);
         }
