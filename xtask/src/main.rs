@@ -1,8 +1,8 @@
 //! `cargo xtask`: the reproduction of the report and repository checks.
 //!
 //! ```text
-//! cargo xtask reproduce [--chapter N]... [--experiment ID]... [--quick] [--out DIR] [--check]
-//!                       [--gait-data DIR] [--update-docs]
+//! cargo xtask reproduce [--chapter N]... [--experiment ID]... [--quick] [--out DIR] [--fresh]
+//!                       [--wait] [--check] [--update-docs] [--gait-data DIR] [--list]
 //! cargo xtask tidy
 //! ```
 
@@ -13,17 +13,27 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use xtask::chapters;
+use xtask::harness::progress::RunProgress;
 use xtask::harness::report::Counts;
 use xtask::harness::{Ctx, HarnessError, Result, io, is_ci, run};
 
 const USAGE: &str = "usage:
-  cargo xtask reproduce [--chapter N]... [--experiment ID]... [--quick] [--out DIR] [--check] [--gait-data DIR] [--update-docs]
+  cargo xtask reproduce [--chapter N]... [--experiment ID]... [--quick] [--out DIR] [--fresh]
+                        [--wait] [--check] [--update-docs] [--gait-data DIR] [--list]
       runs every experiment of the report (or those of the chosen chapters / experiment ids,
-      e.g. --experiment ch2.compliant_basin) and writes
-      claims.json, REPORT.md, index.html and chN/ (SVG figures, CSV data) into DIR
-      (default target/reproduce). --quick: reduced grids (about a minute).
+      e.g. --experiment ch2.compliant_basin) and writes claims.json, REPORT.md, index.html and
+      chN/ (SVG figures, CSV data) into DIR (default target/reproduce), replacing it as a whole.
+      Results are cached per experiment in DIR/.cache/ (keyed by mode, build and input data):
+      a run computes only what is missing or stale, and a run of some experiments merges them
+      into the report with the cached results of all others; when nothing changed, DIR is left
+      untouched. A full run takes about 5 minutes on 2 cores, a run with nothing to compute a
+      second.
+      --quick: reduced grids (what `cargo test` runs; 15 s on 2 cores).
+      --fresh: recompute the chosen experiments even when their cached results are current.
+      --wait: if another run is writing into DIR, wait for it instead of failing.
       --check: fail if docs/reproduction.md differs from this run's REPORT.md.
       --update-docs: write this run's REPORT.md to docs/reproduction.md.
+      --list: print the ids, chapters and titles of the chosen experiments; run nothing.
       Gait data (chapter 1): --gait-data DIR or VIA_GAIT_DATA=DIR (laid out like shared/data/).
   cargo xtask --help | --version
   cargo xtask tidy
@@ -41,6 +51,9 @@ struct Args {
     check: bool,
     update_docs: bool,
     gait_data: Option<PathBuf>,
+    fresh: bool,
+    wait: bool,
+    list: bool,
 }
 
 /// An argument as text; a non-UTF-8 argument is a usage error naming it (never a panic).
@@ -86,6 +99,10 @@ fn parse(mut it: impl Iterator<Item = OsString>) -> Result<Args> {
             "--quick" => a.quick = true,
             "--check" => a.check = true,
             "--update-docs" => a.update_docs = true,
+            "--fresh" => a.fresh = true,
+            "--wait" => a.wait = true,
+            "--list" => a.list = true,
+            "-V" | "--version" => return Err(HarnessError::Version),
             "-h" | "--help" => return Err(HarnessError::Help),
             other => return Err(HarnessError::Usage(format!("unknown argument `{other}`"))),
         }
@@ -104,6 +121,7 @@ fn reproduce(args: Args) -> Result<()> {
         ci: is_ci(),
         show_progress: std::io::stderr().is_terminal(),
     };
+    let registry = chapters::registry();
     let mut experiments = chapters::select(&args.chapters);
     if !args.experiments.is_empty() {
         if let Some(unknown) = args
@@ -112,58 +130,94 @@ fn reproduce(args: Args) -> Result<()> {
             .find(|id| !experiments.iter().any(|e| e.id == id.as_str()))
         {
             return Err(HarnessError::Usage(format!(
-                "--experiment {unknown}: no such experiment (in the chosen chapters); ids are \
-                 listed in docs/reproduction.md"
+                "--experiment {unknown}: no such experiment (in the chosen chapters); \
+                 `cargo xtask reproduce --list` lists them"
             )));
         }
         experiments.retain(|e| args.experiments.iter().any(|id| id == e.id));
     }
-    let out = args.out.unwrap_or_else(|| root.join("target/reproduce"));
+    if args.list {
+        let w = experiments.iter().map(|e| e.id.len()).max().unwrap_or(0);
+        for e in &experiments {
+            println!("{:<w$}  chapter {}  {}", e.id, e.chapter, e.title);
+        }
+        return Ok(());
+    }
+    let whole_run = experiments.len() == registry.len();
+    for (asked, flag) in [(args.update_docs, "--update-docs"), (args.check, "--check")] {
+        if asked && !whole_run {
+            return Err(HarnessError::Usage(format!(
+                "{flag} needs a run of all experiments"
+            )));
+        }
+    }
+    let out = output_dir(args.out.unwrap_or_else(|| root.join("target/reproduce")))?;
     let t0 = Instant::now();
     eprintln!(
-        "running {} experiment(s){} ...",
+        "running {} experiment(s){} into {} ...",
         experiments.len(),
-        if ctx.quick { " in quick mode" } else { "" }
+        if ctx.quick { " in quick mode" } else { "" },
+        out.display()
     );
-    let outputs = run::run(&ctx, &experiments)?;
-    run::write(&out, ctx.quick, &outputs)?;
-    let counts = Counts::of(outputs.iter().flat_map(|o| o.part.claims.iter()));
+    let opts = run::Options {
+        out: out.clone(),
+        fresh: args.fresh,
+        wait: args.wait,
+        whole: whole_run,
+    };
+    let progress = RunProgress::new(std::io::stderr().is_terminal());
+    let outcome = run::reproduce(&ctx, &experiments, &registry, &opts, &progress)?;
+    for line in &outcome.repairs {
+        eprintln!("{line}");
+    }
+    if outcome.merged > 0 {
+        let stale = &outcome.merged_stale;
+        eprintln!(
+            "merged the cached results of {} other experiment(s) into the report{}",
+            outcome.merged,
+            if stale.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; {} of them computed by another build or from other gait data \
+                     (a run of all experiments brings them up to date)",
+                    stale.len()
+                )
+            }
+        );
+    }
+    for id in &outcome.uncacheable {
+        eprintln!("note: the results of {id} cannot be cached exactly; every run computes them");
+    }
+    let counts = Counts::of(outcome.outputs.iter().flat_map(|o| o.part.claims.iter()));
     eprintln!(
         "{} ({:.1} s)",
         counts.sentence(),
         t0.elapsed().as_secs_f64()
     );
     // Wall time per experiment, slowest first (stderr only: output files stay reproducible).
-    let mut times: Vec<(&str, f64)> = outputs
-        .iter()
-        .map(|o| (o.id.as_str(), o.wall_seconds))
-        .collect();
+    let mut times = outcome.computed.clone();
     times.sort_by(|a, b| b.1.total_cmp(&a.1));
-    let shown: Vec<String> = times
-        .iter()
-        .take(8)
-        .map(|(id, t)| format!("{id} {t:.1} s"))
-        .collect();
-    eprintln!("slowest: {}", shown.join(", "));
-    eprintln!("wrote {}", out.join("index.html").display());
-    let report = xtask::harness::report::report_md(ctx.quick, &outputs);
+    if !times.is_empty() {
+        let shown: Vec<String> = times
+            .iter()
+            .take(8)
+            .map(|(id, t)| format!("{id} {t:.1} s"))
+            .collect();
+        eprintln!("slowest: {}", shown.join(", "));
+    }
+    if outcome.written {
+        eprintln!("wrote {}", out.join("index.html").display());
+    } else {
+        eprintln!("nothing changed: {} left as it is", out.display());
+    }
+    let report = xtask::harness::report::report_md(ctx.quick, &outcome.outputs);
     let docs = root.join("docs/reproduction.md");
-    let whole_run = args.chapters.is_empty() && args.experiments.is_empty();
     if args.update_docs {
-        if !whole_run {
-            return Err(HarnessError::Usage(
-                "--update-docs needs a run of all experiments".into(),
-            ));
-        }
         io::write_atomic(&docs, report.as_bytes())?;
         eprintln!("updated {}", docs.display());
     }
     if args.check {
-        if !whole_run {
-            return Err(HarnessError::Usage(
-                "--check needs a run of all experiments".into(),
-            ));
-        }
         let committed = std::fs::read_to_string(&docs).map_err(|source| HarnessError::Io {
             path: docs.clone(),
             source,
@@ -186,6 +240,22 @@ fn reproduce(args: Args) -> Result<()> {
         eprintln!("docs/reproduction.md is current");
     }
     Ok(())
+}
+
+/// `--out` as an absolute path with a file name (the lock and staging directory are its
+/// siblings); a symbolic link is followed, so that the directory it names is replaced.
+fn output_dir(out: PathBuf) -> Result<PathBuf> {
+    let bad = |why: &str| HarnessError::Usage(format!("--out {}: {why}", out.display()));
+    let abs = std::path::absolute(&out).map_err(|e| bad(&e.to_string()))?;
+    let abs = if abs.is_symlink() {
+        std::fs::canonicalize(&abs).map_err(|e| bad(&e.to_string()))?
+    } else {
+        abs
+    };
+    match abs.file_name() {
+        Some(_) if abs.parent().is_some() => Ok(abs),
+        _ => Err(bad("needs a directory name (not `/`, `.` or `..`)")),
+    }
 }
 
 fn check_html(args: Vec<OsString>) -> Result<()> {
@@ -231,10 +301,7 @@ fn main() -> ExitCode {
         Some(Err(e)) => Err(e),
         Some(Ok(cmd)) => match cmd.as_str() {
             "-h" | "--help" | "help" => Err(HarnessError::Help),
-            "-V" | "--version" => {
-                println!("xtask {}", env!("CARGO_PKG_VERSION"));
-                Ok(())
-            }
+            "-V" | "--version" => Err(HarnessError::Version),
             "reproduce" => parse(it).and_then(reproduce),
             "tidy" => match xtask::tidy::run() {
                 Ok(()) => {
@@ -259,6 +326,10 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(HarnessError::Help) => {
             println!("{USAGE}");
+            ExitCode::SUCCESS
+        }
+        Err(HarnessError::Version) => {
+            println!("xtask {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
         }
         Err(HarnessError::Usage(msg)) => {

@@ -19,10 +19,10 @@
 //! values ([`Claim::judge`]), so a reader (and the test suite) can recompute it from
 //! `claims.json`, and [`Claim::flipped`] shows that each comparison can fail.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// What kind of claim this is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, PartialOrd, Ord, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, PartialOrd, Ord, Hash)]
 #[serde(rename_all = "lowercase")]
 pub enum Kind {
     /// A number, table entry or statement the report prints (with its source).
@@ -45,7 +45,7 @@ impl Kind {
 }
 
 /// The verdict of a claim.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, PartialOrd, Ord, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, PartialOrd, Ord, Hash)]
 #[serde(rename_all = "lowercase")]
 pub enum Verdict {
     /// A printed number: ours lies within the tolerance.
@@ -80,7 +80,7 @@ impl Verdict {
 
 /// Tolerance of a numeric claim, chosen from the report's printed precision (a value printed
 /// as `0.3623` gets `Abs(0.00005)`, see [`Tolerance::half_unit`]) *before* looking at ours.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Tolerance {
     /// `|ours − paper| ≤ abs`.
     #[serde(rename = "abs")]
@@ -125,7 +125,7 @@ impl Tolerance {
 }
 
 /// A comparison of a [`Criterion`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Cmp {
     /// `measure ≤ threshold`
     #[serde(rename = "<=")]
@@ -169,7 +169,7 @@ impl Cmp {
 /// The criterion of a qualitative claim, stated before the run: the claim holds iff
 /// `measure cmp threshold`. Over a sweep the measure is the fraction of the sweep where the
 /// statement holds ([`Criterion::fraction`]), so a partial result is reported as such.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Criterion {
     /// The rule in words: what is measured and over what ("fraction of the 30 (K, c) cells in
     /// which the compliant walker beats the rigid one").
@@ -242,7 +242,7 @@ impl Criterion {
 }
 
 /// Why a claim `differs` (or `fails`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "kebab-case")]
 pub enum Cause {
     /// The report is wrong: the id of the erratum claim that derives it.
@@ -331,7 +331,7 @@ impl Cause {
 }
 
 /// One claim: a reproduction of the report, a check of ours, or an erratum.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Claim {
     /// Stable id, e.g. `ch2.table_2_1.gamma_0.009.eig_1`; errata: `chN.erratum.<name>`.
     pub id: String,

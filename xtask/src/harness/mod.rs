@@ -11,6 +11,7 @@
 //! - [`DataTable`]s: the data behind the figures, written as CSV;
 //! - [`Snapshot`]s: small structured results checked by insta in `cargo test`.
 
+pub mod cache;
 pub mod claim;
 pub mod io;
 pub mod plot;
@@ -20,7 +21,7 @@ pub mod run;
 
 use std::path::PathBuf;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 pub use claim::{Cause, Claim, Cmp, Criterion, Kind, Tolerance, Verdict};
@@ -63,6 +64,24 @@ pub enum HarnessError {
     /// Bad command-line usage.
     #[error("usage: {0}")]
     Usage(String),
+    /// Another run holds the lock of the output directory.
+    #[error(
+        "another `cargo xtask reproduce` ({holder}) is writing into {}: it holds the lock {}; \
+         wait for it to finish, or pass --wait to start when it has",
+        out.display(),
+        lock.display()
+    )]
+    Locked {
+        /// The output directory.
+        out: PathBuf,
+        /// The lock file.
+        lock: PathBuf,
+        /// The holder as recorded in the lock file (`pid 1234`, or `pid unknown`).
+        holder: String,
+    },
+    /// `--version` was asked for (not an error: the version is printed, exit status 0).
+    #[error("version requested")]
+    Version,
     /// `--help` was asked for (not an error: the usage is printed and the exit status is 0).
     #[error("help requested")]
     Help,
@@ -156,7 +175,7 @@ pub fn is_ci() -> bool {
 }
 
 /// A figure: an SVG document with its caption and the report figure it reproduces.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Figure {
     /// File stem, e.g. `fig_2_8_basin_gamma_0.007` (written as `chN/<stem>.svg`).
     pub stem: String,
@@ -186,7 +205,7 @@ impl Figure {
 }
 
 /// Tabular data behind a figure, written as `chN/<stem>.csv`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DataTable {
     /// File stem.
     pub stem: String,
@@ -221,7 +240,7 @@ impl DataTable {
 
 /// A small structured result checked by an insta YAML snapshot in `cargo test`
 /// (quick mode). Name it after the report artefact: `table_2_1_eigenvalues`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Snapshot {
     /// Snapshot name (unique across the workspace; prefix with the chapter, `ch2_`).
     pub name: String,
@@ -241,7 +260,7 @@ impl Snapshot {
 }
 
 /// What one experiment returns.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct ChapterPart {
     /// What all claims of the experiment share (set-up, modelling choices, sources), shown once
     /// at experiment level; each claim's own note carries what is specific to it.
@@ -260,7 +279,7 @@ pub struct ChapterPart {
 
 /// An exported text document of an experiment (e.g. a datasheet as JSON or
 /// Markdown), written as `chN/<name>` and listed in the report.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TextFile {
     /// File name with extension, e.g. `datasheet_vsaut.json` (no directories).
     pub name: String,
