@@ -1068,7 +1068,8 @@ impl Hexapod {
         }
     }
 
-    /// Simulate the open-loop CPG gait from [`Hexapod::initial_state`] (1 mm clearance).
+    /// Simulate the open-loop CPG gait from [`Hexapod::initial_state`] with
+    /// [`RunOptions::clearance`] (default 1 mm).
     ///
     /// The run stops early — a typed outcome, not an error — when the body falls (its centre
     /// below `opts.fall_height`) or flips (tilt above `opts.max_tilt`).
@@ -1083,14 +1084,14 @@ impl Hexapod {
     /// exhausted, step-size underflow, a non-finite state).
     pub fn run(&self, opts: &RunOptions) -> Result<RunResult> {
         opts.validate()?;
-        let x0 = self.initial_state(0.001)?;
+        let x0 = self.initial_state(opts.clearance)?;
         let method = match opts.integrator {
             Integrator::LinearlyImplicit { step } => {
                 let r = self.run_fixed_step(opts, step, &x0)?;
                 return Ok(self.assemble(
                     opts,
                     &x0,
-                    r.samples,
+                    (r.samples, r.states),
                     r.outcome,
                     r.ledger_start,
                     r.ledger_end,
@@ -1110,8 +1111,16 @@ impl Hexapod {
         };
         let sol = solve(method, self, 0.0, &x0, opts.duration, &ev, &so)?;
         let mut samples = vec![self.sample(0.0, &x0)];
+        let mut states = Vec::new();
+        if opts.record_states {
+            states.reserve(sol.len() + 1);
+            states.push(x0.clone());
+        }
         for (t, x) in sol.iter() {
             samples.push(self.sample(t, x));
+            if opts.record_states {
+                states.push(x.to_vec());
+            }
         }
         let outcome = match sol.stop {
             StopReason::ReachedEnd => RunOutcome::Completed,
@@ -1129,7 +1138,7 @@ impl Hexapod {
         Ok(self.assemble(
             opts,
             &x0,
-            samples,
+            (samples, states),
             outcome,
             ledger_start,
             ledger_end,
@@ -1161,7 +1170,7 @@ impl Hexapod {
         &self,
         opts: &RunOptions,
         x0: &[f64],
-        samples: Vec<Sample>,
+        (samples, states): (Vec<Sample>, Vec<Vec<f64>>),
         outcome: RunOutcome,
         ledger_start: Ledger,
         ledger_end: Ledger,
@@ -1182,6 +1191,7 @@ impl Hexapod {
         RunResult {
             outcome,
             samples,
+            states,
             ledger_initial,
             ledger_start,
             ledger_end,
@@ -1285,11 +1295,26 @@ pub struct RunOptions {
     pub smooth_height_rms: f64,
     /// Smooth running: RMS of the pitch oscillation below this (rad), default 0.03 (1.7°).
     pub smooth_pitch_rms: f64,
+    /// Height of the lowest foot above the ground at the start (m), default 0.001: the run
+    /// starts from [`Hexapod::initial_state`] with this clearance. Options serialised without
+    /// this field read back with the default.
+    #[cfg_attr(feature = "serde", serde(default = "default_clearance"))]
+    pub clearance: f64,
+    /// Keep the full hexapod state at every sample in [`RunResult::states`], default `false`
+    /// (the samples then hold `dim` numbers each besides the [`Sample`]). Options serialised
+    /// without this field read back with the default.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub record_states: bool,
 }
 
 #[cfg(feature = "serde")]
 fn default_max_steps_per_second() -> f64 {
     RunOptions::default().max_steps_per_second
+}
+
+#[cfg(feature = "serde")]
+fn default_clearance() -> f64 {
+    RunOptions::default().clearance
 }
 
 impl Default for RunOptions {
@@ -1307,6 +1332,8 @@ impl Default for RunOptions {
             max_tilt: 1.0,
             smooth_height_rms: 0.004,
             smooth_pitch_rms: 0.03,
+            clearance: 0.001,
+            record_states: false,
         }
     }
 }
@@ -1372,6 +1399,7 @@ impl RunOptions {
         in_range("max_tilt", self.max_tilt, 0.0, std::f64::consts::PI)?;
         positive("smooth_height_rms", self.smooth_height_rms)?;
         positive("smooth_pitch_rms", self.smooth_pitch_rms)?;
+        crate::error::finite("clearance", self.clearance)?;
         match self.integrator {
             Integrator::LinearlyImplicit { step } => {
                 positive("step", step)?;
@@ -1682,6 +1710,10 @@ pub struct RunResult {
     pub outcome: RunOutcome,
     /// Recorded samples from t = 0 (every `sample_dt`).
     pub samples: Vec<Sample>,
+    /// The full hexapod state at each sample (`states[k]` at `samples[k].t`) with
+    /// [`RunOptions::record_states`], else empty.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub states: Vec<Vec<f64>>,
     /// Ledger at t = 0.
     pub ledger_initial: Ledger,
     /// Ledger at the start of the measurement window.

@@ -265,3 +265,47 @@ fn run_with_bdf_closes_the_ledger_and_reports_its_work() {
         Err(Error::Phs(phs_core::Error::UnsupportedMethod { .. }))
     ));
 }
+
+#[test]
+fn recorded_states_are_the_sampled_states_from_the_requested_clearance() {
+    use hexapod_cpg::Integrator;
+    let hex = Hexapod::preset(LegConcept::Slip).unwrap();
+    for integrator in [
+        Integrator::default(),
+        Integrator::LinearlyImplicit { step: 2.5e-4 },
+    ] {
+        let opts = RunOptions {
+            duration: 0.1,
+            settle: 0.05,
+            clearance: 0.004,
+            record_states: true,
+            integrator,
+            ..RunOptions::default()
+        };
+        let run = hex.run(&opts).unwrap();
+        assert_eq!(run.states.len(), run.samples.len());
+        // the start is `initial_state(clearance)`, bit for bit
+        assert_eq!(run.states[0], hex.initial_state(0.004).unwrap());
+        let lowest = hex
+            .feet(&run.states[0])
+            .iter()
+            .map(|p| p.z)
+            .fold(f64::INFINITY, f64::min);
+        // the clearance is set by one subtraction of the lowest foot height: round-off
+        assert!((lowest - 0.004).abs() < 1e-15, "{integrator:?}: {lowest}");
+        // every sample is computed from its recorded state: the base position is the state's
+        for (s, x) in run.samples.iter().zip(&run.states) {
+            assert_eq!(s.position.x, x[0]);
+            assert_eq!(s.position.z, x[2]);
+        }
+        // without the option nothing is kept, and the motion is the same
+        let plain = hex
+            .run(&RunOptions {
+                record_states: false,
+                ..opts
+            })
+            .unwrap();
+        assert!(plain.states.is_empty());
+        assert_eq!(plain.samples, run.samples);
+    }
+}

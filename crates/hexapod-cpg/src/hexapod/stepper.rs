@@ -86,6 +86,8 @@ struct StepScratch {
 /// What a fixed-step run hands to [`Hexapod::run`]'s assembly of the result.
 pub(super) struct FixedStepRun {
     pub samples: Vec<Sample>,
+    /// The states at the samples ([`RunOptions::record_states`]), else empty.
+    pub states: Vec<Vec<f64>>,
     pub outcome: RunOutcome,
     pub ledger_start: Ledger,
     pub ledger_end: Ledger,
@@ -334,6 +336,11 @@ impl Hexapod {
         let mut next = x0.to_vec();
         let mut samples = Vec::with_capacity(n_samples + 1);
         samples.push(self.sample(0.0, x0));
+        let mut states = Vec::new();
+        if opts.record_states {
+            states.reserve(n_samples + 1);
+            states.push(x0.to_vec());
+        }
         // the booked defect up to the last step start, and that step's start energy and flow
         let mut defect = 0.0;
         let mut last = None;
@@ -371,6 +378,9 @@ impl Hexapod {
             g_prev = g;
             if (k + 1) % per_sample == 0 {
                 samples.push(self.sample(t1, &x));
+                if opts.record_states {
+                    states.push(x.clone());
+                }
                 if !window_started && t1 >= opts.settle - 1e-12 {
                     ledger_start = ledger_at(t1, &x, defect, last);
                     window_started = true;
@@ -388,6 +398,7 @@ impl Hexapod {
         };
         Ok(FixedStepRun {
             samples,
+            states,
             outcome,
             ledger_start,
             ledger_end,
