@@ -8,7 +8,11 @@
 //! - every library crate has a `README.md` that is its crate documentation;
 //! - no gait data (Winter's copyrighted tables) is tracked by git;
 //! - a crate's copies of `LICENSE-MIT` / `LICENSE-APACHE` equal the root files;
-//! - the DAG table of `ARCHITECTURE.md` lists exactly the real workspace dependencies.
+//! - the DAG table of `ARCHITECTURE.md` lists exactly the real workspace dependencies;
+//! - experiment code (`xtask/src/chapters/`) wires and the libraries compute: no use of the
+//!   step-by-step ODE API (`stepper`, `Stepper`, `.step()`), no hand-written integrator, and no
+//!   walk loop (a loop that applies a stride or a map and carries its result into the next
+//!   pass): [`check_experiment_code`].
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -216,6 +220,71 @@ pub fn workspace_root() -> PathBuf {
         .unwrap_or_else(|| PathBuf::from("."))
 }
 
+/// Experiment code wires, the libraries compute: the violations in one source file of
+/// `xtask/src/chapters/` (`name` for the messages). Flags the step-by-step ODE API
+/// (`stepper(`, `Stepper`, `.step()`), a hand-written integrator (`fn rk4`, `fn euler`), and a
+/// walk loop: a `for`/`while`/`loop` whose body applies a stride or a map (`.stride(`,
+/// `stride_from(`, `simulate_stride(`, `.apply(`) and assigns a variable declared before the
+/// loop (`x = …`, the state carried to the next pass). Loops of independent evaluations
+/// (accumulating with `+=`, pushing results) are wiring and pass.
+pub fn check_experiment_code(name: &str, source: &str) -> Vec<String> {
+    let mut bad = Vec::new();
+    let lines: Vec<&str> = source.lines().collect();
+    let indent = |l: &str| l.len() - l.trim_start().len();
+    for (i, l) in lines.iter().enumerate() {
+        let t = l.trim_start();
+        if t.starts_with("//") {
+            continue;
+        }
+        for pat in ["stepper(", "Stepper", ".step()", "fn rk4", "fn euler"] {
+            if t.contains(pat) {
+                bad.push(format!(
+                    "{name}:{}: `{pat}`: integration loops belong in the libraries",
+                    i + 1
+                ));
+            }
+        }
+        if !["for ", "while ", "loop {"]
+            .iter()
+            .any(|k| t.starts_with(k))
+        {
+            continue;
+        }
+        // the loop body: the following lines indented deeper than the header
+        let body: Vec<&str> = lines[i + 1..]
+            .iter()
+            .take_while(|b| b.trim().is_empty() || indent(b) > indent(l))
+            .copied()
+            .collect();
+        let applies = body.iter().any(|b| {
+            [".stride(", "stride_from(", "simulate_stride(", ".apply("]
+                .iter()
+                .any(|p| b.contains(p))
+        });
+        let declared_before: Vec<&str> = lines[..i]
+            .iter()
+            .filter_map(|b| b.trim_start().strip_prefix("let mut "))
+            .filter_map(|r| r.split([' ', ':', '=']).next())
+            .collect();
+        let carries = body.iter().any(|b| {
+            b.split("=>")
+                .last()
+                .unwrap_or(b)
+                .trim_start()
+                .split_once(" = ")
+                .is_some_and(|(lhs, _)| declared_before.contains(&lhs.trim()))
+        });
+        if applies && carries {
+            bad.push(format!(
+                "{name}:{}: a walk loop (strides carried from pass to pass): use the \
+                 library's walker analyses (gait_limit_cycle::{{walk, trial, Walk, …}})",
+                i + 1
+            ));
+        }
+    }
+    bad
+}
+
 /// Run every check; `Err` lists the violations.
 ///
 /// # Errors
@@ -240,6 +309,19 @@ pub fn run() -> Result<(), Vec<String>> {
     for f in tracked_gait_data(&root) {
         bad.push(format!("gait data must not be committed: {f}"));
     }
+    let chapters = root.join("xtask/src/chapters");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&chapters)
+        .map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).collect())
+        .unwrap_or_default();
+    files.sort();
+    for f in files
+        .iter()
+        .filter(|f| f.extension().is_some_and(|e| e == "rs"))
+    {
+        let src = std::fs::read_to_string(f).unwrap_or_default();
+        let name = f.strip_prefix(&root).unwrap_or(f).display().to_string();
+        bad.extend(check_experiment_code(&name, &src));
+    }
     if bad.is_empty() { Ok(()) } else { Err(bad) }
 }
 
@@ -263,6 +345,16 @@ mod tests {
         assert!(check_documented_dag(doc, &ok).is_empty());
         let wrong = [pkg("a", &["b"]), pkg("b", &["a"]), pkg("d", &[])];
         assert_eq!(check_documented_dag(doc, &wrong).len(), 3);
+    }
+
+    #[test]
+    fn walk_loops_and_steppers_in_experiment_code_are_found() {
+        let walk = "fn f() {\n    let mut z = z0;\n    for _ in 0..5 {\n        match map.apply(&z, false)? {\n            Step { z: n, .. } => z = n,\n            _ => {}\n        }\n    }\n}\n";
+        assert_eq!(check_experiment_code("a.rs", walk).len(), 1);
+        let sum = "fn f() {\n    let mut v = 0.0;\n    for zk in &orbit {\n        let s = w.stride_from(zk, 0.0)?;\n        v += s.speed;\n    }\n}\n";
+        assert!(check_experiment_code("b.rs", sum).is_empty());
+        let step = "fn f() {\n    let o = s.step()?;\n}\n";
+        assert_eq!(check_experiment_code("c.rs", step).len(), 1);
     }
 
     #[test]

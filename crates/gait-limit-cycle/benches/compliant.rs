@@ -6,24 +6,18 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gait_limit_cycle::compliant::{
-    CompliantOptions, CompliantParams, CompliantWalker, SectionCoords, converges, find_cycle,
-    seed_from_rigid,
+    CompliantMap, CompliantOptions, CompliantParams, CompliantWalker, SectionCoords,
 };
-use gait_limit_cycle::{
-    CompassWalker, FixedPointOptions, StrideMap, StrideOptions, find_fixed_point,
-};
+use gait_limit_cycle::{BasinCriterion, trial};
 use phs_core::ode::Method;
 use std::hint::black_box;
 use std::time::Duration;
 
 fn setup() -> (CompliantWalker, Vec<f64>) {
     let gamma = 0.009;
-    let rw = CompassWalker::report_d5_1(gamma).expect("valid slope");
-    let rmap = StrideMap::new(&rw, StrideOptions::default());
-    let rigid = find_fixed_point(&rmap, &rw.seed(), &FixedPointOptions::default()).expect("rigid");
     let w = CompliantWalker::new(CompliantParams::report_d5_1(gamma).expect("valid"));
-    let opts = CompliantOptions::new(1e-12, 1e-12, Method::Radau5).expect("valid");
-    let c = find_cycle(&w, &seed_from_rigid(&w, &rigid.z), 10, 1e-9, &opts).expect("cycle");
+    // the default gait: rigid seed, 10 strides, Newton to 1e-9 at Radau5 1e-12
+    let c = w.gait_at(gamma).expect("cycle").cycle;
     (w, c.fixed_point.z)
 }
 
@@ -57,8 +51,10 @@ fn basin_cell(c: &mut Criterion) {
     let start = coords.lift(&p);
     let opts = CompliantOptions::new(1e-10, 1e-10, Method::Radau5).expect("valid");
     let centers = vec![z];
+    let map = CompliantMap::full(&w, opts);
+    let criterion = BasinCriterion::first_entry(50, 1e-6);
     c.bench_function("compliant_basin_cell", |b| {
-        b.iter(|| converges(&w, black_box(&start), 0.0, &centers, 50, 1e-6, &opts).expect("cell"))
+        b.iter(|| trial(&map, black_box(&start), 0.0, &centers, &criterion).expect("cell"))
     });
 }
 

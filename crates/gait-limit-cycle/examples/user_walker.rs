@@ -18,15 +18,17 @@
 //!
 //! Implementing [`Autonomous`], [`HybridSystem`] and [`SectionChart`] gives the stride map
 //! ([`StrideMap`]) and with it fixed points and multipliers ([`find_fixed_point`]), period
-//! detection ([`detect_period`]) and basins ([`basin_of_attraction`]); [`StepDown`] adds the
-//! step-down robustness ([`step_down_robustness`]).
+//! detection ([`detect_period`]) and basins ([`basin_of_attraction`]); [`StepDown`] makes the
+//! stride map a [`gait_limit_cycle::Walker`], with the walker analyses shared with the compliant
+//! walker: step-down robustness ([`step_down_robustness`]), trials, walks, settling.
 //! Run with `cargo run -p gait-limit-cycle --example user_walker`.
 
 use gait_limit_cycle::nalgebra::DMatrix;
 use gait_limit_cycle::{
-    Autonomous, BasinCriterion, BasinGrid, Direction, FixedPointOptions, GuardAction, HybridSystem,
-    PeriodOptions, Periodicity, ScanOptions, SectionChart, SectionCoordinate, StepDown, StrideMap,
-    StrideOptions, basin_of_attraction, detect_period, find_fixed_point, step_down_robustness,
+    Autonomous, BasinCriterion, BasinGrid, ConvergenceRule, Direction, FixedPointOptions,
+    GuardAction, HybridSystem, PeriodOptions, Periodicity, ScanOptions, SectionChart,
+    SectionCoordinate, StepDown, StrideMap, StrideOptions, basin_of_attraction, detect_period,
+    find_fixed_point, step_down_robustness,
 };
 
 /// A rimless wheel: spoke half-angle `alpha`, slope `gamma` (rad), and the height `drop` by
@@ -93,6 +95,7 @@ impl SectionChart for RimlessWheel {
 }
 
 impl StepDown for RimlessWheel {
+    type Dropped = Self;
     fn with_ground_drop(&self, drop: f64) -> gait_limit_cycle::Result<Self> {
         Ok(Self { drop, ..*self })
     }
@@ -153,17 +156,18 @@ fn main() -> gait_limit_cycle::Result<()> {
     // adds energy, which the following impacts dissipate, so the wheel recovers from every
     // drop its leading spoke reaches before turning past the vertical (d < 1 − cos 2α −
     // tan γ sin 2α ≈ 0.236 here; the scan stops at 0.2)
+    // (the dropped stride and 50 more, then within 1e-6 of the fixed point)
     let criterion = BasinCriterion {
-        steps: 50,
+        steps: 51,
         convergence_tol: Some(1e-6),
+        rule: ConvergenceRule::AfterAllStrides,
     };
-    let opts = StrideOptions::default();
     let scan = ScanOptions {
         max: 0.2,
         scan: 10,
         tol: 1e-4,
     };
-    let (h, mode) = step_down_robustness(&wheel, &fp.z, &scan, &opts, &criterion)?;
+    let (h, mode) = step_down_robustness(&map, std::slice::from_ref(&fp.z), &scan, &criterion)?;
     let above = match mode {
         Some(m) => format!("above it the wheel ends in {m:?}"),
         None => "every scanned height is recovered from".to_string(),

@@ -1,6 +1,6 @@
 //! Gait analysis on stride maps: continuation in a parameter with period-doubling and fold
 //! detection, brute-force bifurcation diagrams, basins of attraction (on a grid and along rays),
-//! directional robustness and step-down robustness.
+//! and directional robustness. Step-down robustness is written on walkers ([`crate::Walker`]).
 
 use nalgebra::Complex;
 use rayon::prelude::*;
@@ -13,14 +13,12 @@ use crate::poincare::inf_norm_diff;
 /// typical branch).
 pub const MAX_CONTINUATION_POINTS: usize = 10_000_000;
 
-/// Bisection budget of [`largest_disturbance`] and [`step_down_robustness`]: halving an
+/// Bisection budget of [`scan_and_bisect`] and [`crate::bisect_transition`]: halving an
 /// interval of `f64::MAX` to the smallest subnormal takes < 2100 steps, so this bound is
 /// never the binding one for a representable tolerance; it only guards the loop.
-const MAX_BISECTIONS: usize = 2_100;
-use crate::hybrid::{FailureMode, HybridSystem, StrideOptions, StrideOutcome, simulate_stride};
-use crate::poincare::{
-    FixedPointOptions, Iterated, MapOutcome, PoincareMap, SectionChart, find_fixed_point,
-};
+pub(crate) const MAX_BISECTIONS: usize = 2_100;
+use crate::hybrid::FailureMode;
+use crate::poincare::{FixedPointOptions, Iterated, MapOutcome, PoincareMap, find_fixed_point};
 
 /// A detected bifurcation along a branch.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -340,15 +338,31 @@ where
     Ok(out)
 }
 
+/// When a trial's section state counts as on the cycle ([`BasinCriterion::rule`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum ConvergenceRule {
+    /// After the last of the `steps` strides (survival, then closeness), the default.
+    #[default]
+    AfterAllStrides,
+    /// At the first section within `convergence_tol`; the trial stops there (on a stable cycle
+    /// a state that close stays close). Without a `convergence_tol` nothing converges early and
+    /// every surviving trial counts as inside.
+    FirstEntry,
+}
+
 /// When an initial condition counts as inside the basin.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BasinCriterion {
-    /// Strides the walker must complete (the report uses 50, §2.2.2).
+    /// Strides the walker walks at most (the report uses 50, §2.2.2); in a step-down trial the
+    /// first of them lands on the lowered ground.
     pub steps: usize,
-    /// If set, the final iterate must also be within this ∞-distance of the fixed point
-    /// (convergence, not only survival).
+    /// If set, the iterate must also come within this ∞-distance of the fixed point
+    /// (convergence, not only survival), when [`BasinCriterion::rule`] says.
     pub convergence_tol: Option<f64>,
+    /// When closeness is tested, default [`ConvergenceRule::AfterAllStrides`].
+    pub rule: ConvergenceRule,
 }
 
 impl Default for BasinCriterion {
@@ -357,6 +371,19 @@ impl Default for BasinCriterion {
         Self {
             steps: 50,
             convergence_tol: None,
+            rule: ConvergenceRule::AfterAllStrides,
+        }
+    }
+}
+
+impl BasinCriterion {
+    /// Convergence within `tol` in at most `steps` strides, tested at every section
+    /// ([`ConvergenceRule::FirstEntry`]).
+    pub fn first_entry(steps: usize, tol: f64) -> Self {
+        Self {
+            steps,
+            convergence_tol: Some(tol),
+            rule: ConvergenceRule::FirstEntry,
         }
     }
 }
@@ -397,10 +424,23 @@ pub fn basin_cell<M: PoincareMap + ?Sized>(
                 });
             }
         }
+        if criterion.rule == ConvergenceRule::FirstEntry
+            && criterion
+                .convergence_tol
+                .is_some_and(|tol| inf_norm_diff(&z, center) <= tol)
+        {
+            return Ok(BasinCell {
+                inside: true,
+                steps: k + 1,
+                failure: None,
+            });
+        }
     }
-    let inside = criterion
-        .convergence_tol
-        .is_none_or(|tol| inf_norm_diff(&z, center) <= tol);
+    let inside = match (criterion.rule, criterion.convergence_tol) {
+        (_, None) => true,
+        (ConvergenceRule::AfterAllStrides, Some(tol)) => inf_norm_diff(&z, center) <= tol,
+        (ConvergenceRule::FirstEntry, Some(_)) => false,
+    };
     Ok(BasinCell {
         inside,
         steps: criterion.steps,
@@ -409,7 +449,7 @@ pub fn basin_cell<M: PoincareMap + ?Sized>(
 }
 
 /// `convergence_tol` must be ≥ 0 (NaN made every cell "outside" silently).
-fn check_criterion(criterion: &BasinCriterion) -> Result<()> {
+pub(crate) fn check_criterion(criterion: &BasinCriterion) -> Result<()> {
     if let Some(tol) = criterion.convergence_tol
         && (tol.is_nan() || tol < 0.0)
     {
@@ -453,6 +493,29 @@ impl BasinGrid {
     }
 }
 
+/// A grid of at least 2 points per axis, at most [`MAX_BASIN_CELLS`] cells, finite increasing
+/// ranges and axes below `dim`.
+pub(crate) fn check_grid(grid: &BasinGrid, dim: usize) -> Result<()> {
+    let cells = grid.counts[0].checked_mul(grid.counts[1]);
+    for a in 0..2 {
+        if grid.counts[a] < 2
+            || cells.is_none_or(|c| c > MAX_BASIN_CELLS)
+            || !(grid.ranges[a][0].is_finite() && grid.ranges[a][1].is_finite())
+            || grid.axes[a] >= dim
+            || grid.ranges[a][1].partial_cmp(&grid.ranges[a][0])
+                != Some(std::cmp::Ordering::Greater)
+        {
+            return Err(Error::InvalidRange {
+                name: "basin grid",
+                min: grid.ranges[a][0],
+                max: grid.ranges[a][1],
+                count: grid.counts[a],
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Basin of attraction on `grid` around `center`: cells in row-major order (`j` outer, `i`
 /// inner), evaluated in parallel with rayon and collected in index order (deterministic for any
 /// thread count). `progress` is called once per finished cell (from any thread).
@@ -471,23 +534,7 @@ pub fn basin_of_attraction<M: PoincareMap + ?Sized>(
 ) -> Result<Vec<BasinCell>> {
     crate::error::ensure_len("center (length)", center.len(), map.dim())?;
     check_criterion(criterion)?;
-    let cells = grid.counts[0].checked_mul(grid.counts[1]);
-    for a in 0..2 {
-        if grid.counts[a] < 2
-            || cells.is_none_or(|c| c > MAX_BASIN_CELLS)
-            || !(grid.ranges[a][0].is_finite() && grid.ranges[a][1].is_finite())
-            || grid.axes[a] >= map.dim()
-            || grid.ranges[a][1].partial_cmp(&grid.ranges[a][0])
-                != Some(std::cmp::Ordering::Greater)
-        {
-            return Err(Error::InvalidRange {
-                name: "basin grid",
-                min: grid.ranges[a][0],
-                max: grid.ranges[a][1],
-                count: grid.counts[a],
-            });
-        }
-    }
+    check_grid(grid, map.dim())?;
     let (nx, ny) = (grid.counts[0], grid.counts[1]);
     (0..nx * ny)
         .into_par_iter()
@@ -509,7 +556,7 @@ pub fn basin_of_attraction<M: PoincareMap + ?Sized>(
 pub const MAX_BASIN_CELLS: usize = 100_000_000;
 
 /// Options of a scan-then-bisect search for the largest tolerated disturbance
-/// ([`scan_and_bisect`], [`largest_disturbance`], [`step_down_robustness`]).
+/// ([`scan_and_bisect`], [`largest_disturbance`], [`crate::step_down_robustness`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ScanOptions {
@@ -789,109 +836,4 @@ pub fn radial_basin<M: PoincareMap + ?Sized>(
         radii,
         failures,
     })
-}
-
-/// A walker whose next heel strike can be on lowered ground (step-down experiment).
-pub trait StepDown: HybridSystem + SectionChart + Sized + Sync {
-    /// The same walker with the ground of the next heel strike lowered by `drop` (model length
-    /// unit).
-    ///
-    /// # Errors
-    /// [`Error::NonFinite`] for a non-finite drop.
-    fn with_ground_drop(&self, drop: f64) -> Result<Self>;
-}
-
-/// Outcome of one step-down trial.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct StepDownTrial {
-    /// Step-down height (model length unit).
-    pub height: f64,
-    /// Whether the walker returned to its cycle.
-    pub recovered: bool,
-    /// Failure mode if it did not.
-    pub failure: Option<FailureMode>,
-}
-
-/// One step-down trial: from the fixed point `z_star`, the next heel strike is `height` lower;
-/// then `criterion.steps` normal strides; recovered iff none fails and (if set) the last
-/// reduced state is within `criterion.convergence_tol` of `z_star`.
-///
-/// # Errors
-/// [`Error::NonFinite`] for a non-finite `height`; [`Error::OutOfRange`] for a bad
-/// `convergence_tol`; integrator errors.
-///
-/// # Panics
-/// If `z_star.len() != walker.reduced_dim()` (programmer error).
-pub fn step_down_trial<W: StepDown>(
-    walker: &W,
-    z_star: &[f64],
-    height: f64,
-    opts: &StrideOptions,
-    criterion: &BasinCriterion,
-) -> Result<StepDownTrial> {
-    check_criterion(criterion)?;
-    let dropped = walker.with_ground_drop(height)?;
-    let mut x = vec![0.0; walker.dim()];
-    walker.lift(z_star, &mut x);
-    let fail = |mode| StepDownTrial {
-        height,
-        recovered: false,
-        failure: Some(mode),
-    };
-    match simulate_stride(&dropped, &x, false, opts)? {
-        StrideOutcome::Failed { mode, .. } => return Ok(fail(mode)),
-        StrideOutcome::Step(s) => x = s.x_plus,
-    }
-    for _ in 0..criterion.steps {
-        match simulate_stride(walker, &x, false, opts)? {
-            StrideOutcome::Failed { mode, .. } => return Ok(fail(mode)),
-            StrideOutcome::Step(s) => x = s.x_plus,
-        }
-    }
-    let mut z = vec![0.0; walker.reduced_dim()];
-    walker.project(&x, &mut z);
-    let recovered = criterion
-        .convergence_tol
-        .is_none_or(|tol| inf_norm_diff(&z, z_star) <= tol);
-    Ok(StepDownTrial {
-        height,
-        recovered,
-        failure: None,
-    })
-}
-
-/// Step-down robustness: the largest height `h ≤ scan.max` such that every scanned height up
-/// to `h` is recovered from ([`step_down_trial`] with `opts` and `criterion`), by
-/// [`scan_and_bisect`]. Returns the height and the failure mode just above it (`None` if every
-/// height up to `scan.max` was recovered from).
-///
-/// # Errors
-/// [`Error::NonPositive`] for bad `scan.max`, `scan.tol`; [`Error::OutOfRange`] for a bad
-/// `convergence_tol`; integrator errors.
-pub fn step_down_robustness<W: StepDown>(
-    walker: &W,
-    z_star: &[f64],
-    scan: &ScanOptions,
-    opts: &StrideOptions,
-    criterion: &BasinCriterion,
-) -> Result<(f64, Option<FailureMode>)> {
-    ensure_positive("max", scan.max)?;
-    ensure_positive("tol", scan.tol)?;
-    check_criterion(criterion)?;
-    scan_and_bisect(scan, |h| {
-        step_down_trial(walker, z_star, h, opts, criterion).map(|t| (t.recovered, t.failure))
-    })
-}
-
-impl StepDown for crate::walkers::SimplestWalker {
-    fn with_ground_drop(&self, drop: f64) -> Result<Self> {
-        crate::walkers::SimplestWalker::with_ground_drop(self, drop)
-    }
-}
-
-impl StepDown for crate::walkers::CompassWalker {
-    fn with_ground_drop(&self, drop: f64) -> Result<Self> {
-        crate::walkers::CompassWalker::with_ground_drop(self, drop)
-    }
 }

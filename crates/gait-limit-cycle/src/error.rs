@@ -106,6 +106,13 @@ pub enum Error {
         /// Largest admissible count.
         max: usize,
     },
+    /// A collection (a list of orbit points, of heights) that must have at least one element
+    /// has none.
+    #[error("`{name}` is empty")]
+    Empty {
+        /// Name of the empty collection.
+        name: &'static str,
+    },
     /// A matrix or vector argument has the wrong dimension: a state, seed, guess, centre or
     /// direction whose length is not the model's dimension, a non-square Jacobian, a label or
     /// scale list of the wrong length.

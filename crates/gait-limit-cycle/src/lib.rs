@@ -3,6 +3,7 @@
 
 mod analysis;
 pub mod compliant;
+mod engine;
 mod error;
 mod floquet;
 mod flow;
@@ -16,10 +17,13 @@ mod walkers;
 
 pub use analysis::{
     BasinCell, BasinCriterion, BasinGrid, Bifurcation, BifurcationKind, Branch, BranchPoint,
-    ContinuationOptions, DiagramColumn, MAX_BASIN_CELLS, MAX_CONTINUATION_POINTS, RadialBasin,
-    RadialBasinOptions, ScanOptions, StepDown, StepDownTrial, basin_cell, basin_of_attraction,
+    ContinuationOptions, ConvergenceRule, DiagramColumn, MAX_BASIN_CELLS, MAX_CONTINUATION_POINTS,
+    RadialBasin, RadialBasinOptions, ScanOptions, basin_cell, basin_of_attraction,
     bifurcation_diagram, continue_branch, largest_disturbance, radial_basin, scan_and_bisect,
-    step_down_robustness, step_down_trial,
+};
+pub use engine::{
+    SettleOptions, StepDown, StepDownScan, WalkReport, Walker, WalkerOutcome, basin_of_starts,
+    bisect_transition, settle, step_down_robustness, step_down_scan, trial, trial_observed, walk,
 };
 pub use error::{Error, Result};
 pub use floquet::{FloquetMode, FloquetModes, SectionCoordinate};

@@ -67,6 +67,7 @@ fn basin_is_deterministic_and_contains_the_fixed_point() {
     let crit = BasinCriterion {
         steps: 15,
         convergence_tol: None,
+        rule: gait_limit_cycle::ConvergenceRule::AfterAllStrides,
     };
     let a = basin_of_attraction(&map, &z, &grid, &crit, &|| {}).unwrap();
     let b = basin_of_attraction(&map, &z, &grid, &crit, &|| {}).unwrap();
@@ -85,15 +86,11 @@ fn step_down_robustness_is_positive() {
     let crit = BasinCriterion {
         steps: 20,
         convergence_tol: Some(1e-3),
+        rule: gait_limit_cycle::ConvergenceRule::AfterAllStrides,
     };
-    let (h, mode) = step_down_robustness(
-        &w,
-        &z,
-        &scan(0.05, 10, 1e-4),
-        &StrideOptions::default(),
-        &crit,
-    )
-    .unwrap();
+    let map = StrideMap::new(w, StrideOptions::default());
+    let (h, mode) =
+        step_down_robustness(&map, &[z.to_vec()], &scan(0.05, 10, 1e-4), &crit).unwrap();
     assert!(h > 0.0 && h < 0.05, "{h}");
     assert!(mode.is_some());
 }
@@ -125,16 +122,7 @@ fn bad_analysis_inputs_are_typed_errors() {
         Err(Error::InvalidRange { .. })
     ));
     assert!(largest_disturbance(&map, &z, &[1.0, 0.0], &scan(-1.0, 10, 1e-4), &crit).is_err());
-    assert!(
-        step_down_robustness(
-            &w,
-            &z,
-            &scan(0.01, 5, 0.0),
-            &StrideOptions::default(),
-            &crit
-        )
-        .is_err()
-    );
+    assert!(step_down_robustness(&map, &[z.to_vec()], &scan(0.01, 5, 0.0), &crit).is_err());
 }
 
 #[test]
@@ -150,6 +138,7 @@ fn basin_is_identical_for_any_thread_count() {
     let crit = BasinCriterion {
         steps: 10,
         convergence_tol: Some(1e-2),
+        rule: gait_limit_cycle::ConvergenceRule::AfterAllStrides,
     };
     let run = |threads: usize| {
         rayon::ThreadPoolBuilder::new()

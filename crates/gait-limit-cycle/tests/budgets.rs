@@ -1,7 +1,7 @@
 //! Bounded memory and time with the default options, and typed errors for inputs of the wrong
 //! length.
 //!
-//! * `compliant::walk` reserves room for at most 1024 strides up front: `steps = usize::MAX`
+//! * `walk` (here of the compliant walker) reserves room for at most 1024 strides up front: `steps = usize::MAX`
 //!   panicked ("capacity overflow") and 2·10⁹ aborted the process before the first stride.
 //! * Compliant strides with the *default* `CompliantOptions` (Radau5, its step budget) from
 //!   perturbed starts: each case returns a step, a typed failure or a typed error.
@@ -12,13 +12,13 @@
 
 use gait_limit_cycle::compliant::{
     CompliantMap, CompliantOptions, CompliantOutcome, CompliantParams, CompliantWalker,
-    seed_from_rigid, walk,
+    GaitOptions, seed_from_rigid,
 };
 use gait_limit_cycle::{
     Autonomous, BasinCriterion, BasinGrid, CompassWalker, CycleOptions, Direction, Error,
     FixedPointOptions, ScanOptions, Section, StrideMap, StrideOptions, VanDerPol,
     basin_of_attraction, cycle_extremes, find_fixed_point, find_limit_cycle, largest_disturbance,
-    simulate_stride, stride_trajectory,
+    simulate_stride, stride_trajectory, walk,
 };
 use proptest::prelude::*;
 
@@ -58,7 +58,8 @@ fn a_walk_of_any_length_allocates_only_what_it_walks() {
     let start = CompliantMap::full(&w, opts.clone()).coords().lift(&seed);
     // the first landing ground is 5 cm higher: the swing foot scuffs in stride 0
     for steps in [usize::MAX, 2_000_000_000] {
-        let report = walk(&w, &start, steps, |_| -0.05, &opts).unwrap();
+        let map = CompliantMap::full(&w, opts.clone());
+        let report = walk(&map, &start, steps, |_| -0.05).unwrap();
         assert!(report.strides.is_empty());
         assert_eq!(report.failure.map(|f| f.0), Some(0));
     }
@@ -166,14 +167,23 @@ proptest! {
 /// A transient of any length is refused before the first stride when above the cap (it
 /// bounded nothing: `usize::MAX` strides would run for ever).
 #[test]
-fn find_cycle_refuses_an_unbounded_transient() {
+fn gait_from_refuses_an_unbounded_transient() {
     let (w, seed) = walker_and_seed();
     let opts = gait_limit_cycle::compliant::CompliantOptions::default();
     for transient in [
         gait_limit_cycle::compliant::MAX_TRANSIENT_STRIDES + 1,
         usize::MAX,
     ] {
-        let r = gait_limit_cycle::compliant::find_cycle(&w, &seed, transient, 1e-9, &opts);
+        let r = w
+            .gait_from(
+                &seed,
+                &GaitOptions {
+                    transient,
+                    tol: 1e-9,
+                    integrator: opts.clone(),
+                },
+            )
+            .map(|g| g.cycle);
         assert!(
             matches!(r, Err(Error::InvalidCount { count, .. }) if count == transient),
             "{r:?}"

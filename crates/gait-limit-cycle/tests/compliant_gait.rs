@@ -2,7 +2,7 @@
 //! transient, Newton with sensitivities), with named section coordinates.
 
 use gait_limit_cycle::compliant::{
-    CompliantOptions, CompliantParams, CompliantWalker, SectionState, find_cycle, seed_from_rigid,
+    CompliantOptions, CompliantParams, CompliantWalker, GaitOptions, SectionState, seed_from_rigid,
 };
 use gait_limit_cycle::{
     CompassWalker, Error, FixedPointOptions, StrideMap, StrideOptions, find_fixed_point,
@@ -21,7 +21,17 @@ fn gait_at_equals_the_step_by_step_pipeline() {
     let rigid = find_fixed_point(&map, &rw.seed(), &FixedPointOptions::default()).unwrap();
     let w9 = CompliantWalker::new(CompliantParams::report_d5_1(gamma).unwrap());
     let o = CompliantOptions::new(1e-12, 1e-12, Method::Radau5).unwrap();
-    let c = find_cycle(&w9, &seed_from_rigid(&w9, &rigid.z), 10, 1e-9, &o).unwrap();
+    let c = w9
+        .gait_from(
+            &seed_from_rigid(&w9, &rigid.z),
+            &GaitOptions {
+                transient: 10,
+                tol: 1e-9,
+                integrator: o.clone(),
+            },
+        )
+        .map(|g| g.cycle)
+        .unwrap();
 
     // the same calls with the same parameters: identical results
     assert_eq!(gait.cycle, c);

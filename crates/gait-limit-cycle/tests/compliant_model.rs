@@ -3,11 +3,11 @@
 
 use gait_limit_cycle::compliant::{
     CompliantMap, CompliantOptions, CompliantOutcome, CompliantParams, CompliantWalker,
-    ContactSetup, DIM, HuntCrossley, NQ, TangentialLaw, find_cycle, seed_from_rigid, walk,
+    ContactSetup, DIM, GaitOptions, HuntCrossley, NQ, TangentialLaw, seed_from_rigid,
 };
 use gait_limit_cycle::{
     CompassWalker, FailureMode, FixedPointOptions, MapOutcome, PoincareMap, StrideMap,
-    StrideOptions, find_fixed_point,
+    StrideOptions, find_fixed_point, walk,
 };
 use phs_core::ode::Method;
 
@@ -123,14 +123,17 @@ fn fixed_point_residual_and_convergence_to_rigid_contact() {
             .with_contact(HuntCrossley::new(k, 52.0 * k, 1.0).unwrap())
             .unwrap();
         let w = CompliantWalker::new(p);
-        let c = find_cycle(
-            &w,
-            &seed_from_rigid(&w, &rigid),
-            10,
-            FIXED_POINT_TOL,
-            &opts(),
-        )
-        .unwrap();
+        let c = w
+            .gait_from(
+                &seed_from_rigid(&w, &rigid),
+                &GaitOptions {
+                    transient: 10,
+                    tol: FIXED_POINT_TOL,
+                    integrator: opts(),
+                },
+            )
+            .map(|g| g.cycle)
+            .unwrap();
         // the report's ground (K = 1e6): 1e-9 (near the 1e-10 integration tolerance); stiffer grounds: the map noise at
         // rtol = 1e-12 grows with K (measured 1.4e-9 at K = 1e8), find_fixed_point accepts
         // 10·tol when the line search stalls there
@@ -175,13 +178,10 @@ fn scuff_and_fall_are_typed_outcomes() {
         CompliantOutcome::Step(_) => panic!("must scuff"),
     }
     // the same obstacle met at the second stride of a walk: reported with step index and time
-    let report = walk(
-        &w,
-        &coords.lift(&seed),
-        5,
-        |k| if k == 1 { -0.05 } else { 0.0 },
-        &opts(),
-    )
+    let map = CompliantMap::full(&w, opts());
+    let report = walk(&map, &coords.lift(&seed), 5, |k| {
+        if k == 1 { -0.05 } else { 0.0 }
+    })
     .unwrap();
     assert_eq!(report.strides.len(), 1);
     let (step, mode, t) = report.failure.expect("must fail");
@@ -229,7 +229,8 @@ fn bad_parameters_are_typed_errors() {
 
 #[test]
 fn convergence_trials_are_bitwise_deterministic_across_thread_counts() {
-    use gait_limit_cycle::compliant::{SectionCoords, converges};
+    use gait_limit_cycle::compliant::SectionCoords;
+    use gait_limit_cycle::{BasinCriterion, trial};
     use rayon::prelude::*;
     let gamma = 0.009;
     let w = CompliantWalker::new(CompliantParams::report_d5_1(gamma).unwrap());
@@ -246,14 +247,13 @@ fn convergence_trials_are_bitwise_deterministic_across_thread_counts() {
                 .map(|k| {
                     let mut z = seed.clone();
                     z[1] *= 1.0 + 0.01 * (k as f64 - 2.5);
-                    let t = converges(
-                        &w,
+                    let map = CompliantMap::full(&w, CompliantOptions::default());
+                    let t = trial(
+                        &map,
                         &coords.lift(&z),
                         0.0,
                         std::slice::from_ref(&seed),
-                        3,
-                        1e-6,
-                        &CompliantOptions::default(),
+                        &BasinCriterion::first_entry(3, 1e-6),
                     )
                     .unwrap();
                     let s = w
@@ -263,7 +263,7 @@ fn convergence_trials_are_bitwise_deterministic_across_thread_counts() {
                         CompliantOutcome::Step(s) => s.duration.to_bits(),
                         CompliantOutcome::Failed { t, .. } => t.to_bits(),
                     };
-                    (t.strides, t.converged, d)
+                    (t.steps, t.inside, d)
                 })
                 .collect::<Vec<_>>()
         })

@@ -222,22 +222,13 @@ fn compare_with_fd(js: &DMatrix<f64>, jf: &DMatrix<f64>, steps: &[f64]) {
 /// map (8 × 8) and the report's reduced map on [θ, θ̇] (2 × 2), at the γ = 0.009 fixed point.
 #[test]
 fn stride_map_jacobian_by_sensitivities_matches_finite_differences() {
-    use gait_limit_cycle::compliant::{
-        CompliantMap, CompliantOptions, SectionCoords, find_cycle, seed_from_rigid,
-    };
-    use gait_limit_cycle::{
-        CompassWalker, FixedPointOptions, MapOutcome, PoincareMap, StrideMap, StrideOptions,
-        find_fixed_point,
-    };
+    use gait_limit_cycle::compliant::{CompliantMap, CompliantOptions, SectionCoords};
+    use gait_limit_cycle::{MapOutcome, PoincareMap};
     let gamma = 0.009;
-    let rw = CompassWalker::report_d5_1(gamma).unwrap();
-    let rmap = StrideMap::new(&rw, StrideOptions::default());
-    let rigid = find_fixed_point(&rmap, &rw.seed(), &FixedPointOptions::default())
-        .unwrap()
-        .z;
     let w = CompliantWalker::new(CompliantParams::report_d5_1(gamma).unwrap());
     let o = CompliantOptions::new(1e-12, 1e-12, Method::Radau5).unwrap();
-    let c = find_cycle(&w, &seed_from_rigid(&w, &rigid), 10, 1e-9, &o).unwrap();
+    // the default gait: rigid seed, 10 strides, Newton to 1e-9 at Radau5 1e-12
+    let c = w.gait_at(gamma).unwrap().cycle;
     let z = c.fixed_point.z.clone();
     let steps = SectionCoords { walker: &w }.fd_steps();
     let full = CompliantMap::full(&w, o.clone());

@@ -9,8 +9,8 @@
 //! between the foot centres misses the roll of the arc feet (≈ 2 r θ*, r/L ≈ 7 %).
 
 use gait_limit_cycle::compliant::{
-    CompliantOptions, CompliantOutcome, CompliantParams, CompliantWalker, SectionCoords,
-    TangentialLaw, find_cycle, seed_from_rigid,
+    CompliantOptions, CompliantOutcome, CompliantParams, CompliantWalker, GaitOptions,
+    SectionCoords, TangentialLaw, seed_from_rigid,
 };
 use gait_limit_cycle::{
     CompassWalker, FixedPointOptions, SectionChart, StrideMap, StrideOptions, StrideOutcome,
@@ -48,7 +48,17 @@ fn compliant_cycle(
 ) -> (CompliantWalker, gait_limit_cycle::compliant::CompliantCycle) {
     let w = CompliantWalker::new(p);
     let rigid = rigid_fixed_point(p.slope_rad);
-    let c = find_cycle(&w, &seed_from_rigid(&w, &rigid.z), 10, FP_TOL, &opts()).unwrap();
+    let c = w
+        .gait_from(
+            &seed_from_rigid(&w, &rigid.z),
+            &GaitOptions {
+                transient: 10,
+                tol: FP_TOL,
+                integrator: opts(),
+            },
+        )
+        .map(|g| g.cycle)
+        .unwrap();
     (w, c)
 }
 

@@ -13,13 +13,9 @@
 //!    (sensitivity Jacobian confirmed by central differences of the stride map).
 
 use gait_limit_cycle::compliant::{
-    CompliantMap, CompliantOptions, CompliantParams, CompliantWalker, HuntCrossley, find_cycle,
-    seed_from_rigid,
+    CompliantMap, CompliantOptions, CompliantParams, CompliantWalker, HuntCrossley,
 };
-use gait_limit_cycle::{
-    CompassWalker, FixedPointOptions, MapOutcome, PoincareMap, StrideMap, StrideOptions,
-    find_fixed_point, sorted_eigenvalues,
-};
+use gait_limit_cycle::{MapOutcome, PoincareMap, sorted_eigenvalues};
 use nalgebra::DMatrix;
 use phs_core::ode::Method;
 
@@ -171,16 +167,10 @@ const MULTIPLIER_TOL: f64 = 1e-3;
 #[test]
 fn period_one_cycle_at_0_018_is_unstable_on_the_compliant_ground() {
     let gamma = 0.018;
-    let rw = CompassWalker::report_d5_1(gamma).unwrap();
-    let rigid = find_fixed_point(
-        &StrideMap::new(&rw, StrideOptions::default()),
-        &rw.seed(),
-        &FixedPointOptions::default(),
-    )
-    .unwrap();
     let w = CompliantWalker::new(CompliantParams::report_d5_1(gamma).unwrap());
     let opts = CompliantOptions::new(1e-12, 1e-12, Method::Radau5).unwrap();
-    let c = find_cycle(&w, &seed_from_rigid(&w, &rigid.z), 10, 1e-9, &opts).unwrap();
+    // the default gait: rigid seed, 10 strides, Newton to 1e-9 at Radau5 1e-12
+    let c = w.gait_at(gamma).unwrap().cycle;
     let lead = c.fixed_point.eigenvalues[0];
     assert!(lead.im.abs() < 1e-9 && lead.re < -1.0, "λ₁ = {lead}");
     // central differences of the full section map

@@ -4,7 +4,7 @@
 //! stride map, and bad input as typed errors.
 
 use gait_limit_cycle::compliant::{
-    CompliantMap, CompliantOptions, CompliantParams, CompliantWalker, find_cycle, seed_from_rigid,
+    CompliantMap, CompliantOptions, CompliantParams, CompliantWalker,
 };
 use gait_limit_cycle::{
     CompassWalker, Error, FixedPointOptions, FloquetModes, MapOutcome, PoincareMap,
@@ -282,14 +282,10 @@ fn compass_walker_modes() {
 #[test]
 fn compliant_walker_modes() {
     let gamma = 0.009;
-    let rw = CompassWalker::report_d5_1(gamma).unwrap();
-    let rmap = StrideMap::new(&rw, StrideOptions::default());
-    let rigid = find_fixed_point(&rmap, &rw.seed(), &FixedPointOptions::default())
-        .unwrap()
-        .z;
     let w = CompliantWalker::new(CompliantParams::report_d5_1(gamma).unwrap());
     let o = CompliantOptions::new(1e-12, 1e-12, phs_core::ode::Method::Radau5).unwrap();
-    let c = find_cycle(&w, &seed_from_rigid(&w, &rigid), 10, 1e-9, &o).unwrap();
+    // the default gait: rigid seed, 10 strides, Newton to 1e-9 at Radau5 1e-12
+    let c = w.gait_at(gamma).unwrap().cycle;
     let modes = c.modes();
     assert_eq!(modes.modes.len(), 8);
     let names: Vec<&str> = modes.coordinates.iter().map(|c| c.name.as_str()).collect();

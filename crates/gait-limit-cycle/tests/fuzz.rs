@@ -289,7 +289,7 @@ proptest! {
         // transient + record overflowing usize is a typed error, not a panic
         let huge = PeriodOptions { transient: usize::MAX, record: 1, max_period: 1, tol: 1e-9 };
         prop_assert!(detect_period(&q, &seed[..1], &huge).is_err());
-        let crit = BasinCriterion { steps: record, convergence_tol: conv };
+        let crit = BasinCriterion { steps: record, convergence_tol: conv , rule: gait_limit_cycle::ConvergenceRule::AfterAllStrides};
         if let Ok(c) = basin_cell(&q, &seed[..1], &[0.5], &crit) {
             prop_assert!(c.steps <= record);
         }
@@ -327,7 +327,7 @@ proptest! {
             prop_assert!(b.bifurcations.iter().all(|x| x.parameter.is_finite()));
         }
         let q = Quadratic { a: 0.0, b: 0.5 };
-        let crit = BasinCriterion { steps: 3, convergence_tol: conv };
+        let crit = BasinCriterion { steps: 3, convergence_tol: conv , rule: gait_limit_cycle::ConvergenceRule::AfterAllStrides};
         if let Ok((s, _)) = largest_disturbance(&q, &[0.0], &dir, &ScanOptions { max: s_max, scan, tol: dtol }, &crit) {
             prop_assert!(s.is_finite() && s >= 0.0 && s <= s_max);
         }
@@ -471,6 +471,7 @@ fn bisection_below_f64_spacing_ends() {
     let crit = BasinCriterion {
         steps: 1,
         convergence_tol: None,
+        rule: gait_limit_cycle::ConvergenceRule::AfterAllStrides,
     };
     let (s, mode) = largest_disturbance(
         &q,
@@ -490,17 +491,17 @@ fn bisection_below_f64_spacing_ends() {
     let opts = StrideOptions::new(1e-6, 1e-6, 6.0).unwrap();
     // fails from the first height: the result is 0 without an endless bisection
     let r = step_down_robustness(
-        &w,
-        &z,
+        &StrideMap::new(&w, opts),
+        &[z.to_vec()],
         &ScanOptions {
             max: 1e300,
             scan: 1,
             tol: 5e-324,
         },
-        &opts,
         &BasinCriterion {
             steps: 1,
             convergence_tol: None,
+            rule: gait_limit_cycle::ConvergenceRule::AfterAllStrides,
         },
     )
     .unwrap();

@@ -51,6 +51,7 @@ fn opts(directions: usize) -> RadialBasinOptions {
 const CRIT: BasinCriterion = BasinCriterion {
     steps: 5,
     convergence_tol: None,
+    rule: gait_limit_cycle::ConvergenceRule::AfterAllStrides,
 };
 
 #[test]
@@ -114,6 +115,7 @@ fn walker_radii_match_largest_disturbance_and_repeat() {
     let crit = BasinCriterion {
         steps: 15,
         convergence_tol: None,
+        rule: gait_limit_cycle::ConvergenceRule::AfterAllStrides,
     };
     let o = RadialBasinOptions {
         directions: 6,

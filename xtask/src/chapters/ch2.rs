@@ -2397,6 +2397,7 @@ fn fig_2_8(ctx: &Ctx) -> Result<ChapterPart> {
                     &BasinCriterion {
                         steps: crit.steps,
                         convergence_tol: Some(1e-6),
+                        rule: glc::ConvergenceRule::AfterAllStrides,
                     },
                 )?;
                 pr.inc();
@@ -2613,16 +2614,19 @@ fn fig_2_9(ctx: &Ctx) -> Result<ChapterPart> {
         (1..=20).map(|k| 5e-4 * k as f64).collect()
     };
     let branch = compass_branch(id, *slopes.last().expect("slopes"))?;
-    // The report's test for Figure 2.9: handle the step-down without falling (50 steps).
+    // The report's test for Figure 2.9: handle the step-down without falling (50 steps): the
+    // dropped stride and 50 more.
     let survive = BasinCriterion {
-        steps: 50,
+        steps: 51,
         convergence_tol: None,
+        rule: glc::ConvergenceRule::AfterAllStrides,
     };
     // The largest recoverable step-down in the period-one range: back on the cycle (to 1e-4)
-    // after 50 steps, found by scan and bisection.
+    // after the dropped stride and 50 more, found by scan and bisection.
     let converge = BasinCriterion {
-        steps: 50,
+        steps: 51,
         convergence_tol: Some(1e-4),
+        rule: glc::ConvergenceRule::AfterAllStrides,
     };
     let opts = StrideOptions::default();
     let pr = ctx.progress("step-down vs slope", slopes.len() as u64);
@@ -2643,18 +2647,17 @@ fn fig_2_9(ctx: &Ctx) -> Result<ChapterPart> {
             // the attractor: iterate from the fixed point slightly kicked
             let mut z = fp.z.clone();
             z[0] += 1e-4;
-            let mut orbit = Vec::new();
-            for k in 0..ctx.pick(200, 400) + 16 {
-                match map.apply(&z, false)? {
-                    glc::MapOutcome::Step { z: n, .. } => z = n,
+            let transient = ctx.pick(200, 400);
+            let mut orbit = glc::Walk::new(&map, &z)
+                .take(transient + 16)
+                .map(|o| match o? {
+                    glc::MapOutcome::Step { z, .. } => Ok(z),
                     glc::MapOutcome::Failed { mode } => {
-                        return Err(glc::Error::TrajectoryFailed { mode, t: f64::NAN });
+                        Err(glc::Error::TrajectoryFailed { mode, t: f64::NAN })
                     }
-                }
-                if k >= ctx.pick(200, 400) {
-                    orbit.push(z.clone());
-                }
-            }
+                })
+                .collect::<glc::Result<Vec<_>>>()?;
+            orbit.drain(..transient);
             let period = period_of(&orbit, PERIOD_TOL);
             // velocity and impact loss averaged over one period of the attractor
             let p = period.max(1);
@@ -2671,22 +2674,19 @@ fn fig_2_9(ctx: &Ctx) -> Result<ChapterPart> {
                 loss += (w.kinetic_energy(&s.x_minus) - w.kinetic_energy(&s.x_plus)) / p as f64;
                 v += w.hip_advance(&x, &s.x_minus) / s.duration / p as f64;
             }
-            let start = &orbit[0];
-            let survived = heights
-                .iter()
-                .map(|&h| glc::step_down_trial(&w, start, h, &opts, &survive).map(|t| t.recovered))
-                .collect::<glc::Result<Vec<_>>>()?;
+            let walker = StrideMap::new(&w, opts.clone());
+            let survived =
+                glc::step_down_scan(&walker, &orbit[..1], &heights, &survive, false)?.recovered;
             let largest = if period == 1 && g <= 0.012 + 1e-12 {
                 Some(
                     glc::step_down_robustness(
-                        &w,
-                        &fp.z,
+                        &walker,
+                        std::slice::from_ref(&fp.z),
                         &glc::ScanOptions {
                             max: 0.02,
                             scan: if ctx.quick { 8 } else { 20 },
                             tol: if ctx.quick { 2e-4 } else { 2e-5 },
                         },
-                        &opts,
                         &converge,
                     )?
                     .0,

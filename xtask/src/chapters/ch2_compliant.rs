@@ -8,12 +8,12 @@
 use gait_limit_cycle as glc;
 use glc::compliant::{
     CompliantCycle, CompliantMap, CompliantOptions, CompliantOutcome, CompliantParams,
-    CompliantWalker, HuntCrossley, SectionCoords, StrideStart, TangentialLaw, converges,
-    find_cycle, seed_from_rigid,
+    CompliantWalker, GaitOptions, HuntCrossley, SectionCoords, StrideStart, TangentialLaw,
+    seed_from_rigid,
 };
 use glc::{
-    CompassWalker, FixedPointOptions, Periodicity, StrideMap, StrideOptions, detect_period,
-    find_fixed_point,
+    BasinCriterion, CompassWalker, FixedPointOptions, Periodicity, StrideMap, StrideOptions,
+    Walker, detect_period, find_fixed_point,
 };
 use phs_core::ode::Method;
 use rayon::prelude::*;
@@ -156,16 +156,20 @@ fn cycle_of(
     p: CompliantParams,
     transient: usize,
 ) -> glc::Result<(CompliantWalker, CompliantCycle)> {
-    let rigid = rigid_fixed_point(p.slope_rad)?;
     let w = CompliantWalker::new(p);
-    let c = find_cycle(
-        &w,
-        &seed_from_rigid(&w, &rigid.z),
+    let opts = GaitOptions {
         transient,
-        FP_TOL,
-        &fp_opts(),
-    )?;
-    Ok((w, c))
+        tol: FP_TOL,
+        integrator: fp_opts(),
+    };
+    let gait = w.gait_at_with(p.slope_rad, &opts)?;
+    Ok((w, gait.cycle))
+}
+
+/// The convergence test of trials: within [`conv_tol`] of the orbit on `(θ, θ̇)` at a section,
+/// in at most [`MAX_STEPS`] strides.
+fn trial_criterion(w: &CompliantWalker) -> BasinCriterion {
+    BasinCriterion::first_entry(MAX_STEPS, conv_tol(w))
 }
 
 fn report_walker(gamma: f64) -> glc::Result<CompliantParams> {
@@ -1419,21 +1423,15 @@ fn table_2_1(ctx: &Ctx) -> Result<ChapterPart> {
     let mut h_pts = Vec::new();
     let (mut t0, mut h0) = (0.0, 0.0);
     let mut per_step = Vec::new();
-    let mut cur: StrideStart = start;
-    for _ in 0..10 {
-        match w12.stride(&cur, &opts).map_err(&e)? {
-            CompliantOutcome::Failed { .. } => break,
-            CompliantOutcome::Step(s) => {
-                let hs = s.ledger.h_start;
-                for (t, x) in s.samples.iter().step_by(4) {
-                    h_pts.push((t0 + t, h0 + w12.energy(x) - hs));
-                }
-                per_step.push(-(s.ledger.work_normal + s.ledger.work_tangential));
-                h0 += s.ledger.h_end - hs;
-                t0 += s.duration;
-                cur = s.next.clone();
-            }
+    let ten = glc::walk(&CompliantMap::full(w12, opts), &start, 10, |_| 0.0).map_err(&e)?;
+    for s in &ten.strides {
+        let hs = s.ledger.h_start;
+        for (t, x) in s.samples.iter().step_by(4) {
+            h_pts.push((t0 + t, h0 + w12.energy(x) - hs));
         }
+        per_step.push(-(s.ledger.work_normal + s.ledger.work_tangential));
+        h0 += s.ledger.h_end - hs;
+        t0 += s.duration;
     }
     part.figures.push(Figure::new(
         "fig_2_10_compliant_energy",
@@ -1475,13 +1473,6 @@ fn table_2_1(ctx: &Ctx) -> Result<ChapterPart> {
 // ---------------------------------------------------------------------------------------
 
 /// Result of the step-down scan of one walker.
-struct StepDownScan {
-    /// Recovered (true) per height.
-    recovered: Vec<bool>,
-    /// Largest height below which every scanned height is recovered from (m).
-    continuous: f64,
-}
-
 /// Largest number of strides of the unperturbed walk that settles a convergence centre.
 const SETTLE_STRIDES: usize = 60;
 /// Stride-to-stride change in (θ, θ̇) below which the unperturbed walk has settled (rad,
@@ -1496,20 +1487,11 @@ const SETTLE_TOL: f64 = 1e-8;
 /// trials measured against the 10⁻¹² point then never "converge" and a robust walker scores 0.
 /// Falls back to `z` if the walk fails or does not settle.
 fn settled_centre(w: &CompliantWalker, z: &[f64]) -> glc::Result<Vec<f64>> {
-    let map = CompliantMap::full(w, run_opts());
-    let mut cur = z.to_vec();
-    for _ in 0..SETTLE_STRIDES {
-        let glc::MapOutcome::Step { z: next, .. } = glc::PoincareMap::apply(&map, &cur, false)?
-        else {
-            return Ok(z.to_vec());
-        };
-        let d = (next[0] - cur[0]).abs().max((next[1] - cur[1]).abs());
-        cur = next;
-        if d <= SETTLE_TOL {
-            return Ok(cur);
-        }
-    }
-    Ok(z.to_vec())
+    let settle = glc::SettleOptions {
+        max_strides: SETTLE_STRIDES,
+        tol: SETTLE_TOL,
+    };
+    Ok(glc::settle(&CompliantMap::full(w, run_opts()), z, &settle)?.unwrap_or_else(|| z.to_vec()))
 }
 
 /// Step-down trials from the orbit point `centers[0]` over `heights` (m, increasing); with
@@ -1521,7 +1503,7 @@ fn scan_step_down(
     centers: &[Vec<f64>],
     heights: &[f64],
     stop_at_first_failure: bool,
-) -> glc::Result<StepDownScan> {
+) -> glc::Result<glc::StepDownScan> {
     let settled;
     let centers = if centers.len() == 1 {
         settled = vec![settled_centre(w, &centers[0])?];
@@ -1529,26 +1511,14 @@ fn scan_step_down(
     } else {
         centers
     };
-    let coords = SectionCoords { walker: w };
-    let start = coords.lift(&centers[0]);
-    let mut recovered = Vec::with_capacity(heights.len());
-    let mut continuous = 0.0;
-    let mut contiguous = true;
-    for &h in heights {
-        let t = converges(w, &start, h, centers, MAX_STEPS, conv_tol(w), &run_opts())?;
-        if t.converged && contiguous {
-            continuous = h;
-        }
-        contiguous &= t.converged;
-        recovered.push(t.converged);
-        if !contiguous && stop_at_first_failure {
-            break;
-        }
-    }
-    Ok(StepDownScan {
-        recovered,
-        continuous,
-    })
+    let map = CompliantMap::full(w, run_opts());
+    glc::step_down_scan(
+        &map,
+        centers,
+        heights,
+        &trial_criterion(w),
+        stop_at_first_failure,
+    )
 }
 
 /// Period of the attractor near the period-one fixed point and the orbit points.
@@ -1575,7 +1545,7 @@ struct SlopeResult {
     speed: f64,
     dissipated: f64,
     gravity_work: f64,
-    scan: Option<StepDownScan>,
+    scan: Option<glc::StepDownScan>,
 }
 
 fn slope_result(gamma: f64, heights: &[f64], stop: bool) -> glc::Result<SlopeResult> {
@@ -1600,21 +1570,14 @@ fn slope_result(gamma: f64, heights: &[f64], stop: bool) -> glc::Result<SlopeRes
 /// Slope of the period doubling of the compliant walker between `lo` (stable period-one
 /// cycle) and `hi` (unstable): bisection on the sign of 1 − spectral radius of the full section
 /// map, eight halvings of the 0.001-rad grid step (≈ 4·10⁻⁶ rad).
-fn flip_slope(mut lo: f64, mut hi: f64) -> glc::Result<f64> {
-    for _ in 0..8 {
-        let mid = 0.5 * (lo + hi);
-        let stable = match cycle_of(report_walker(mid)?, 3) {
+fn flip_slope(lo: f64, hi: f64) -> glc::Result<f64> {
+    glc::bisect_transition(lo, hi, 8, |mid| {
+        Ok(match cycle_of(report_walker(mid)?, 3) {
             Ok((_, c)) => c.fixed_point.is_stable(),
             Err(glc::Error::TrajectoryFailed { .. } | glc::Error::NoConvergence { .. }) => false,
             Err(x) => return Err(x),
-        };
-        if stable {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    Ok(0.5 * (lo + hi))
+        })
+    })
 }
 
 fn heights(ctx: &Ctx) -> Vec<f64> {
@@ -2025,31 +1988,31 @@ fn basin(ctx: &Ctx) -> Result<ChapterPart> {
         let centre = [c.fixed_point.z[0], lo[8], lo[8] - lo[9]];
         let centers = vec![c.fixed_point.z.clone()];
         let coords = SectionCoords { walker: &w };
-        let axis: Vec<f64> = (0..n)
-            .map(|k| -range + 2.0 * range * k as f64 / (n - 1) as f64)
-            .collect();
+        let grid = glc::BasinGrid {
+            axes: [0, 1],
+            ranges: [[-range, range], [-range, range]],
+            counts: [n, n],
+        };
+        let axis: Vec<f64> = (0..n).map(|k| grid.deviation(k, 0)[0]).collect();
         let pr = ctx.progress(&format!("compliant basin γ = {gamma}"), (n * n) as u64);
-        let cells: Vec<glc::Result<glc::compliant::Trial>> = (0..n * n)
-            .into_par_iter()
-            .map(|k| {
-                let (i, j) = (k % n, k / n);
-                let z = [
-                    centre[0] + 0.4 * axis[i],
-                    centre[1] + 0.8 * axis[j],
-                    centre[2],
-                ];
-                let start = coords.lift(&seed_from_rigid(&w, &z));
-                let t = converges(&w, &start, 0.0, &centers, MAX_STEPS, CONV_TOL, &run_opts());
-                pr.inc();
-                t
-            })
-            .collect();
-        let cells: Vec<_> = cells.into_iter().collect::<glc::Result<_>>().map_err(&e)?;
-        let inside = cells.iter().filter(|c| c.converged).count();
+        let map = CompliantMap::full(&w, run_opts());
+        let cells = glc::basin_of_starts(
+            &map,
+            &grid,
+            |d| {
+                let z = [centre[0] + 0.4 * d[0], centre[1] + 0.8 * d[1], centre[2]];
+                Ok(coords.lift(&seed_from_rigid(&w, &z)))
+            },
+            &centers,
+            &BasinCriterion::first_entry(MAX_STEPS, CONV_TOL),
+            &|| pr.inc(),
+        )
+        .map_err(&e)?;
+        let inside = cells.iter().filter(|c| c.inside).count();
         let grid: Vec<Vec<f64>> = (0..n)
             .map(|j| {
                 (0..n)
-                    .map(|i| f64::from(u8::from(cells[j * n + i].converged)))
+                    .map(|i| f64::from(u8::from(cells[j * n + i].inside)))
                     .collect()
             })
             .collect();
@@ -2071,7 +2034,7 @@ fn basin(ctx: &Ctx) -> Result<ChapterPart> {
         let mirror = (0..n * n)
             .filter(|&k| {
                 let (i, j) = (k % n, k / n);
-                cells[k].converged != cells[(n - 1 - j) * n + (n - 1 - i)].converged
+                cells[k].inside != cells[(n - 1 - j) * n + (n - 1 - i)].inside
             })
             .count();
         part.claims.push(
@@ -2984,33 +2947,15 @@ fn continuous_step_down(w: &CompliantWalker, z: &[f64], quick: bool) -> glc::Res
     let q = usize::from(!quick);
     let (h_step, bisections) = (SCHEDULE_H_STEP[q], SCHEDULE_BISECTIONS[q]);
     let centre = vec![settled_centre(w, z)?];
-    let start = SectionCoords { walker: w }.lift(&centre[0]);
-    let ok = |h: f64| -> glc::Result<bool> {
-        Ok(converges(w, &start, h, &centre, MAX_STEPS, conv_tol(w), &run_opts())?.converged)
+    // heights h_step, 2 h_step, … up to SCHEDULE_H_MAX, then `bisections` halvings of the
+    // bracket (the tolerance 1.5 h_step/2^b ends the bisection after exactly b of them)
+    let scan = glc::ScanOptions {
+        max: SCHEDULE_H_MAX,
+        scan: (SCHEDULE_H_MAX / h_step).round() as usize,
+        tol: 1.5 * h_step / f64::from(1u32 << bisections),
     };
-    let mut lo = 0.0;
-    let mut hi = None;
-    let n = (SCHEDULE_H_MAX / h_step).round() as usize;
-    for i in 1..=n {
-        let h = h_step * i as f64;
-        if ok(h)? {
-            lo = h;
-        } else {
-            hi = Some(h);
-            break;
-        }
-    }
-    if let Some(mut hi) = hi {
-        for _ in 0..bisections {
-            let mid = 0.5 * (lo + hi);
-            if ok(mid)? {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-    }
-    Ok(lo)
+    let map = CompliantMap::full(w, run_opts());
+    Ok(glc::step_down_robustness(&map, &centre, &scan, &trial_criterion(w))?.0)
 }
 
 /// One cell of the schedule study: the walker on slope `gamma` with legs of scaled
@@ -3076,57 +3021,6 @@ fn spread(r: &[f64]) -> f64 {
     if max > 0.0 { 1.0 - min / max } else { 1.0 }
 }
 
-/// Re-express a stride start on slope `gamma_old` for slope `gamma_new`: the ground turns by
-/// `Δ = γ_new − γ_old` under the stance foot. The physical state is unchanged: positions are
-/// rotated about the stance arc centre F₀ and shifted so that F₀ keeps its height r − z above
-/// the new stance ground (its penetration is unchanged), velocities are rotated, leg angles
-/// grow by Δ (angles are measured from the slope normal), rates, lengths and anchors are
-/// unchanged. The trailing foot keeps its penetration of the old ground, which is modelled as
-/// level at that height in the new frame (error O(Δ r) ≈ 0.2 mm·rad over the foot).
-///
-/// ```text
-/// R(Δ) (a, b) = (a cos Δ − b sin Δ, a sin Δ + b cos Δ),   u(α + Δ) = R(Δ) u(α)
-/// ```
-fn change_slope(
-    w_old: &CompliantWalker,
-    start: &StrideStart,
-    gamma_new: f64,
-) -> glc::Result<StrideStart> {
-    use glc::compliant::{ContactSetup, NQ};
-    let p = w_old.params();
-    let d = gamma_new - p.slope_rad;
-    let (sd, cd) = d.sin_cos();
-    let rot = |a: f64, b: f64| (a * cd - b * sd, a * sd + b * cd);
-    let setup = ContactSetup {
-        ground: [0.0, start.trail_ground],
-        enabled: [true, true],
-    };
-    let f0 = w_old.foot(&start.x, 0, &setup);
-    let z1 = w_old.foot(&start.x, 1, &setup).penetration;
-    let mut x = start.x.clone();
-    let (hx, hy) = rot(x[0] - f0.centre[0], x[1] - f0.centre[1]);
-    x[0] = hx;
-    x[1] = hy + p.foot_radius - f0.penetration;
-    let (vx, vy) = rot(x[NQ], x[NQ + 1]);
-    x[NQ] = vx;
-    x[NQ + 1] = vy;
-    x[2] += d;
-    x[3] += d;
-    let w_new = CompliantWalker::new(p.with_slope(gamma_new)?);
-    let probe = StrideStart {
-        x: x.clone(),
-        trail_ground: 0.0,
-        next_ground: 0.0,
-    };
-    // trailing-foot ground: the level at which its penetration is unchanged
-    let f1 = w_new.foot(&probe.x, 1, &ContactSetup::BOTH);
-    Ok(StrideStart {
-        x,
-        trail_ground: z1 - f1.penetration,
-        next_ground: 0.0,
-    })
-}
-
 /// One segment of a walk over changing slopes: walker, and the strides walked on it.
 #[derive(Debug, Clone, serde::Serialize)]
 struct Segment {
@@ -3162,41 +3056,34 @@ fn walk_plan(plan: &[(f64, f64)]) -> glc::Result<(Vec<Segment>, Vec<WalkSample>)
                 (w, centre)
             }
         };
-        let coords = SectionCoords { walker: &w };
-        let mut start = match &cur {
-            None => coords.lift(&centre),
-            Some((w_old, s)) => change_slope(w_old, s, gamma)?,
+        let map = CompliantMap::full(&w, run_opts());
+        let start = match &cur {
+            None => map.start_at(&centre),
+            Some((w_old, s)) => w_old.on_slope(s, gamma)?,
         };
-        let mut seg = Segment {
+        let (cell, next) = glc::trial_observed(
+            &map,
+            &start,
+            0.0,
+            std::slice::from_ref(&centre),
+            &trial_criterion(&w),
+            |_, s, z| {
+                n += 1;
+                trace.push((n as f64, gamma, z[0], s.speed()));
+            },
+        )?;
+        let seg = Segment {
             gamma,
             k,
-            strides_to_converge: None,
-            failed_at: None,
+            strides_to_converge: cell.inside.then_some(cell.steps),
+            failed_at: cell.failure.map(|_| cell.steps),
         };
-        for i in 0..MAX_STEPS {
-            match w.stride(&start, &run_opts())? {
-                CompliantOutcome::Failed { .. } => {
-                    seg.failed_at = Some(i);
-                    break;
-                }
-                CompliantOutcome::Step(s) => {
-                    start = s.next.clone();
-                    let z = coords.project(&start.x);
-                    n += 1;
-                    trace.push((n as f64, gamma, z[0], s.speed()));
-                    if (z[0] - centre[0]).abs().max((z[1] - centre[1]).abs()) <= conv_tol(&w) {
-                        seg.strides_to_converge = Some(i + 1);
-                        break;
-                    }
-                }
-            }
-        }
         let failed = seg.failed_at.is_some();
         segs.push(seg);
         if failed {
             break;
         }
-        cur = Some((w, start));
+        cur = Some((w, next));
     }
     Ok((segs, trace))
 }

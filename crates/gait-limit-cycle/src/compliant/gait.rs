@@ -157,7 +157,7 @@ impl CompliantGait {
 impl CompliantWalker {
     /// The period-one gait of this walker on slope `slope_rad`, with [`GaitOptions::default`]:
     /// seeded from the rigid-contact compass walker of the same masses, lengths and gravity
-    /// ([`seed_from_rigid`]), then [`find_cycle`].
+    /// ([`seed_from_rigid`]), then [`Self::gait_from`].
     ///
     /// # Errors
     /// [`Error::OutOfRange`] for a bad slope; [`Error::TrajectoryFailed`] or
@@ -194,15 +194,28 @@ impl CompliantWalker {
         )?);
         let map = StrideMap::new(&rigid, StrideOptions::default());
         let fp = find_fixed_point(&map, &rigid.seed(), &FixedPointOptions::default())?;
-        let cycle = find_cycle(
-            &w,
-            &seed_from_rigid(&w, &fp.z),
-            opts.transient,
-            opts.tol,
-            &opts.integrator,
+        w.gait_from(&seed_from_rigid(&w, &fp.z), opts)
+    }
+
+    /// The period-one gait of this walker on its own slope from a seed on the full section
+    /// (e.g. a neighbouring gait in a continuation, or [`seed_from_rigid`]): `opts.transient`
+    /// plain strides, then safeguarded Newton ([`crate::find_fixed_point`]) with the Jacobian
+    /// by sensitivities ([`super::CompliantMap::apply_with_sensitivity`]) to `opts.tol`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidCount`] for a `transient` above [`super::MAX_TRANSIENT_STRIDES`];
+    /// [`Error::DimensionMismatch`] for a seed that is not a full section point;
+    /// [`Error::TrajectoryFailed`] if the walker falls during the transient or Newton;
+    /// [`Error::NoConvergence`]; integrator errors.
+    pub fn gait_from(&self, seed: &[f64], opts: &GaitOptions) -> Result<CompliantGait> {
+        crate::error::ensure_len(
+            "seed (length)",
+            seed.len(),
+            super::SectionCoords { walker: self }.dim(),
         )?;
+        let cycle = find_cycle(self, seed, opts.transient, opts.tol, &opts.integrator)?;
         Ok(CompliantGait {
-            slope_rad,
+            slope_rad: self.params().slope_rad,
             section: SectionState::from_coordinates(&cycle.fixed_point.z)?,
             multipliers: cycle.multipliers().to_vec(),
             modes: cycle.modes().clone(),

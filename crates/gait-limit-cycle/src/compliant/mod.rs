@@ -33,8 +33,8 @@ pub use params::{
     CompliantParams, HuntCrossley, LegSpring, TANGENTIAL_REFERENCE_DEPTH, TangentialLaw,
 };
 pub use section::{
-    CompliantCycle, CompliantMap, FrozenBlock, MAX_TRANSIENT_STRIDES, SectionCoords, Trial,
-    WalkReport, converges, find_cycle, seed_from_rigid, walk,
+    CompliantCycle, CompliantMap, FrozenBlock, MAX_TRANSIENT_STRIDES, SectionCoords,
+    seed_from_rigid,
 };
 pub use sensitivity::StrideSensitivity;
 pub use stride::{

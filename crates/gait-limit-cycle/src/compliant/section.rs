@@ -4,7 +4,7 @@
 use nalgebra::DMatrix;
 
 use super::dynamics::Layout;
-use super::model::{CompliantWalker, DIM, I_DELTA, NQ};
+use super::model::{CompliantWalker, ContactSetup, DIM, I_DELTA, NQ};
 use super::stride::{CompliantOptions, CompliantOutcome, CompliantStride, StrideStart};
 use crate::error::{Result, ensure_positive};
 use crate::floquet::SectionCoordinate;
@@ -347,57 +347,45 @@ impl PoincareMap for CompliantMap<'_> {
     }
 }
 
-/// A multi-step walk.
-#[derive(Debug, Clone, PartialEq)]
-pub struct WalkReport {
-    /// The completed strides (samples only if recording was requested).
-    pub strides: Vec<CompliantStride>,
-    /// The failure that ended the walk: `(step index, mode, time since that stride's start)`.
-    pub failure: Option<(usize, FailureMode, f64)>,
-}
+/// The compliant walker as a [`crate::Walker`]: the start state is the full [`StrideStart`]
+/// (state and ground levels), a stride is [`CompliantWalker::stride`] with the landing ground
+/// lowered by the drop; convergence compares the report's reduced state `θ, θ̇`.
+impl crate::engine::Walker for CompliantMap<'_> {
+    type Start = StrideStart;
+    type Stride = CompliantStride;
 
-/// Strides [`walk`] reserves room for before the first stride (the report's walks have at
-/// most a few hundred); longer walks grow the list as they go.
-const WALK_PREALLOCATED_STRIDES: usize = 1024;
-
-/// Walk up to `steps` strides from `start`; stride `k` lands on ground lowered by
-/// `drops(k)` (m) (0 for level ground; a step-down experiment lowers one stride).
-///
-/// Bounded by `steps` strides, each by the integrator's step budget of `opts`; memory grows
-/// with the strides walked, not with `steps`.
-///
-/// # Errors
-/// Integrator errors.
-pub fn walk(
-    walker: &CompliantWalker,
-    start: &StrideStart,
-    steps: usize,
-    drops: impl Fn(usize) -> f64,
-    opts: &CompliantOptions,
-) -> Result<WalkReport> {
-    let mut cur = start.clone();
-    // grows with the strides actually walked: `with_capacity(steps)` panicked ("capacity
-    // overflow") for `steps = usize::MAX` and aborted the process for 2·10⁹
-    let mut strides = Vec::with_capacity(steps.min(WALK_PREALLOCATED_STRIDES));
-    for k in 0..steps {
-        cur.next_ground = -drops(k);
-        match walker.stride(&cur, opts)? {
-            CompliantOutcome::Failed { mode, t, .. } => {
-                return Ok(WalkReport {
-                    strides,
-                    failure: Some((k, mode, t)),
-                });
-            }
-            CompliantOutcome::Step(s) => {
-                cur = s.next.clone();
-                strides.push(*s);
-            }
-        }
+    fn start_at(&self, z: &[f64]) -> StrideStart {
+        self.coords().lift(&self.to_section(z))
     }
-    Ok(WalkReport {
-        strides,
-        failure: None,
-    })
+
+    fn section_of(&self, start: &StrideStart) -> Vec<f64> {
+        let mut w = self.coords().project(&start.x);
+        w.truncate(self.dim());
+        w
+    }
+
+    fn stride_from(
+        &self,
+        start: &StrideStart,
+        drop: f64,
+    ) -> Result<crate::engine::WalkerOutcome<StrideStart, CompliantStride>> {
+        crate::error::ensure_finite("drop", drop)?;
+        let mut s = start.clone();
+        s.next_ground = start.next_ground - drop;
+        Ok(match self.walker.stride(&s, &self.opts)? {
+            CompliantOutcome::Step(st) => crate::engine::WalkerOutcome::Step {
+                next: st.next.clone(),
+                stride: *st,
+            },
+            CompliantOutcome::Failed { mode, t, .. } => {
+                crate::engine::WalkerOutcome::Failed { mode, t }
+            }
+        })
+    }
+
+    fn convergence_dim(&self) -> usize {
+        2
+    }
 }
 
 /// A period-one gait of the compliant walker: the fixed point of the full section map with the
@@ -464,7 +452,59 @@ pub fn seed_from_rigid(walker: &CompliantWalker, rigid: &[f64]) -> Vec<f64> {
     w
 }
 
-/// Largest `transient` of [`find_cycle`]: 10 000 strides (about a minute of integration),
+impl CompliantWalker {
+    /// The stride start `start` of this walker (slope `γ_old`) re-expressed for the same walker on
+    /// slope `slope_rad` (`γ_new`), as if the slope turned under the stance foot at the section:
+    /// the ground turns by `Δ = γ_new − γ_old`. The physical state is unchanged: positions are
+    /// rotated about the stance arc centre F₀ and shifted so that F₀ keeps its height r − z above
+    /// the new stance ground (its penetration is unchanged), velocities are rotated, leg angles
+    /// grow by Δ (angles are measured from the slope normal), rates, lengths and anchors are
+    /// unchanged. The trailing foot keeps its penetration of the old ground, which is modelled as
+    /// level at that height in the new frame (error O(Δ r) ≈ 0.2 mm·rad over the foot).
+    ///
+    /// ```text
+    /// R(Δ) (a, b) = (a cos Δ − b sin Δ, a sin Δ + b cos Δ),   u(α + Δ) = R(Δ) u(α)
+    /// ```
+    ///
+    /// The walker on the new slope is `CompliantWalker::new(self.params().with_slope(slope_rad)?)`.
+    ///
+    /// # Errors
+    /// [`crate::Error::OutOfRange`] for a bad slope; [`crate::Error::DimensionMismatch`] for a
+    /// start state that is not [`DIM`] long.
+    pub fn on_slope(&self, start: &StrideStart, slope_rad: f64) -> Result<StrideStart> {
+        crate::error::ensure_len("start state (length)", start.x.len(), DIM)?;
+        let gamma_new = slope_rad;
+        let p = self.params();
+        let d = gamma_new - p.slope_rad;
+        let (sd, cd) = d.sin_cos();
+        let rot = |a: f64, b: f64| (a * cd - b * sd, a * sd + b * cd);
+        let setup = ContactSetup {
+            ground: [0.0, start.trail_ground],
+            enabled: [true, true],
+        };
+        let f0 = self.foot(&start.x, 0, &setup);
+        let z1 = self.foot(&start.x, 1, &setup).penetration;
+        let mut x = start.x.clone();
+        let (hx, hy) = rot(x[0] - f0.centre[0], x[1] - f0.centre[1]);
+        x[0] = hx;
+        x[1] = hy + p.foot_radius - f0.penetration;
+        let (vx, vy) = rot(x[NQ], x[NQ + 1]);
+        x[NQ] = vx;
+        x[NQ + 1] = vy;
+        x[2] += d;
+        x[3] += d;
+        let w_new = CompliantWalker::new(p.with_slope(gamma_new)?);
+        // trailing-foot ground: the level at which its penetration is unchanged
+        let f1 = w_new.foot(&x, 1, &ContactSetup::BOTH);
+        Ok(StrideStart {
+            x,
+            trail_ground: z1 - f1.penetration,
+            next_ground: 0.0,
+        })
+    }
+}
+
+/// Largest `transient` of [`GaitOptions`](super::GaitOptions): 10 000 strides (about a minute of integration),
 /// far beyond the few dozen a gait needs to settle from the rigid seed.
 pub const MAX_TRANSIENT_STRIDES: usize = 10_000;
 
@@ -476,7 +516,7 @@ pub const MAX_TRANSIENT_STRIDES: usize = 10_000;
 /// [`crate::Error::InvalidCount`] for `transient` above [`MAX_TRANSIENT_STRIDES`];
 /// [`crate::Error::TrajectoryFailed`] if the walker falls during the transient or Newton;
 /// [`crate::Error::NoConvergence`]; integrator errors.
-pub fn find_cycle(
+pub(crate) fn find_cycle(
     walker: &CompliantWalker,
     seed: &[f64],
     transient: usize,
@@ -525,69 +565,5 @@ pub fn find_cycle(
         fixed_point,
         stride,
         frozen_block,
-    })
-}
-
-/// Outcome of a convergence trial ([`converges`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct Trial {
-    /// Whether the walker reached the cycle (`‖(θ, θ̇) − (θ*, θ̇*)‖∞ ≤ tol` at a section).
-    pub converged: bool,
-    /// Strides walked.
-    pub strides: usize,
-    /// Failure mode if it failed.
-    pub failure: Option<FailureMode>,
-}
-
-/// Walk from `start` (the first stride lands `first_drop` m lower, a step-down) until the
-/// reduced state `(θ, θ̇)` at a section is within `tol` of one of `centers` (the points of the
-/// periodic orbit: converged), a failure,
-/// or `max_steps` strides (not converged). The early exit at convergence replaces the
-/// report's "at least 50 steps": on a stable cycle (|λ| < 1) a state that close stays close.
-///
-/// # Errors
-/// Integrator errors.
-pub fn converges(
-    walker: &CompliantWalker,
-    start: &StrideStart,
-    first_drop: f64,
-    centers: &[Vec<f64>],
-    max_steps: usize,
-    tol: f64,
-    opts: &CompliantOptions,
-) -> Result<Trial> {
-    let coords = SectionCoords { walker };
-    let mut cur = start.clone();
-    cur.next_ground = -first_drop;
-    for k in 0..max_steps {
-        match walker.stride(&cur, opts)? {
-            CompliantOutcome::Failed { mode, .. } => {
-                return Ok(Trial {
-                    converged: false,
-                    strides: k,
-                    failure: Some(mode),
-                });
-            }
-            CompliantOutcome::Step(s) => {
-                cur = s.next;
-                let w = coords.project(&cur.x);
-                if centers
-                    .iter()
-                    .any(|c| (w[0] - c[0]).abs().max((w[1] - c[1]).abs()) <= tol)
-                {
-                    return Ok(Trial {
-                        converged: true,
-                        strides: k + 1,
-                        failure: None,
-                    });
-                }
-            }
-        }
-    }
-    Ok(Trial {
-        converged: false,
-        strides: max_steps,
-        failure: None,
     })
 }
