@@ -8,10 +8,10 @@
 //! when no data were supplied). An entry is used only when its key equals the run's.
 //!
 //! Entries are exact: the numbers of a part are stored by their bit patterns (JSON text is not
-//! read back bit for bit by every parser), and an entry is written only if it reads back
-//! equal to the part it stores, compared by the `Debug` text, which tells every `f64` apart.
-//! A part that does not survive the trip (a NaN, which JSON cannot hold) is never cached:
-//! its experiment is recomputed by every run.
+//! read back bit for bit by every parser), NaN and ±∞ of claims and tables (which JSON cannot
+//! hold) included, and an entry is written only if it reads back equal to the part it stores,
+//! compared by the `Debug` text, which tells every `f64` apart. A part that does not survive
+//! the trip is never cached: its experiment is recomputed by every run.
 
 use std::hash::Hasher;
 use std::path::{Path, PathBuf};
@@ -152,14 +152,55 @@ fn decode_floats(v: Value) -> Option<Value> {
 struct Entry {
     key: Key,
     part: Value,
+    /// The non-finite numbers of claims and tables: (index in [`visit_floats`] order, bits);
+    /// `part` holds 0 in their places.
+    #[serde(default)]
+    non_finite: Vec<(usize, String)>,
+}
+
+/// Every `f64` of the claims and tables of `part`, in a fixed order.
+fn visit_floats(part: &mut ChapterPart, f: &mut impl FnMut(&mut f64)) {
+    use super::Tolerance;
+    for c in &mut part.claims {
+        for x in [&mut c.paper, &mut c.reference, &mut c.ours]
+            .into_iter()
+            .flatten()
+        {
+            f(x);
+        }
+        if let Some(Tolerance::Abs(x) | Tolerance::Rel(x) | Tolerance::Bound(x)) = &mut c.tolerance
+        {
+            f(x);
+        }
+        if let Some(cr) = &mut c.criterion {
+            f(&mut cr.measure);
+            f(&mut cr.threshold);
+        }
+    }
+    for t in &mut part.tables {
+        for x in t.rows.iter_mut().flatten() {
+            f(x);
+        }
+    }
 }
 
 /// The text of an entry, or `None` when `part` would not read back exactly.
 pub fn encode(key: &Key, part: &ChapterPart) -> Option<String> {
-    let value = serde_json::to_value(part).ok()?;
+    let mut finite = part.clone();
+    let mut non_finite = Vec::new();
+    let mut i = 0;
+    visit_floats(&mut finite, &mut |x| {
+        if !x.is_finite() {
+            non_finite.push((i, format!("{:016x}", x.to_bits())));
+            *x = 0.0;
+        }
+        i += 1;
+    });
+    let value = serde_json::to_value(&finite).ok()?;
     let entry = Entry {
         key: key.clone(),
         part: encode_floats(value),
+        non_finite,
     };
     let mut text = serde_json::to_string(&entry).ok()?;
     text.push('\n');
@@ -170,8 +211,20 @@ pub fn encode(key: &Key, part: &ChapterPart) -> Option<String> {
 /// Key and part of an entry's text (`None` if it is not a valid entry).
 pub fn decode(text: &str) -> Option<(Key, ChapterPart)> {
     let entry: Entry = serde_json::from_str(text).ok()?;
-    let part = serde_json::from_value(decode_floats(entry.part)?).ok()?;
-    Some((entry.key, part))
+    let mut part: ChapterPart = serde_json::from_value(decode_floats(entry.part)?).ok()?;
+    let mut values = Vec::with_capacity(entry.non_finite.len());
+    for (at, hex) in &entry.non_finite {
+        values.push((*at, f64::from_bits(u64::from_str_radix(hex, 16).ok()?)));
+    }
+    let (mut i, mut next) = (0, values.iter().peekable());
+    visit_floats(&mut part, &mut |x| {
+        if let Some((_, v)) = next.next_if(|(at, _)| *at == i) {
+            *x = *v;
+        }
+        i += 1;
+    });
+    // every recorded number must have found its place
+    next.peek().is_none().then_some((entry.key, part))
 }
 
 /// The entry of experiment `id` in `mode` stored in output directory `out`, if any.
@@ -231,11 +284,35 @@ mod tests {
     }
 
     #[test]
-    fn a_part_with_a_nan_is_not_cached() {
+    fn non_finite_numbers_read_back_bit_for_bit() {
+        let mut part = ChapterPart::new();
+        let odd = [f64::NAN, -f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1.5];
+        part.tables
+            .push(DataTable::new("t", &["a"], vec![odd.to_vec()]));
+        part.claims.push(Claim::check(
+            "ch9.c",
+            9,
+            "a fraction over an empty sweep",
+            crate::harness::Criterion::fraction("none", 0, 0, 1.0),
+        ));
+        let text = encode(&key(), &part).expect("non-finite numbers are cached");
+        let (_, back) = decode(&text).unwrap();
+        for (a, b) in odd.iter().zip(&back.tables[0].rows[0]) {
+            assert_eq!(a.to_bits(), b.to_bits());
+        }
+        let measure = |p: &ChapterPart| p.claims[0].criterion.as_ref().unwrap().measure;
+        assert_eq!(measure(&back).to_bits(), measure(&part).to_bits());
+        assert_eq!(format!("{back:?}"), format!("{part:?}"));
+    }
+
+    #[test]
+    fn a_damaged_entry_is_not_read() {
         let mut part = ChapterPart::new();
         part.tables
             .push(DataTable::new("t", &["a"], vec![vec![f64::NAN]]));
-        assert!(encode(&key(), &part).is_none());
+        let text = encode(&key(), &part).unwrap();
+        assert!(decode(&text.replace("\"non_finite\":[[0,", "\"non_finite\":[[7,")).is_none());
+        assert!(decode(&text[..text.len() / 2]).is_none());
     }
 
     #[test]
