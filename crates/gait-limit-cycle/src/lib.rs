@@ -52,7 +52,7 @@ pub use phs_core::ode::Direction;
 pub use poincare::{
     FD_STEP, FixedPoint, FixedPointOptions, Iterated, JacobianMethod, MapOutcome, PeriodOptions,
     Periodicity, PoincareMap, SectionChart, StrideMap, Walk, detect_period, find_fixed_point,
-    sorted_eigenvalues,
+    next_point, secant_jacobian, sorted_eigenvalues,
 };
 pub use walkers::{
     CompassParams, CompassWalker, FALL, HEEL_STRIKE, SCUFF_FRACTION, SimplestWalker,

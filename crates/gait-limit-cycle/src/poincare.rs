@@ -120,11 +120,70 @@ pub trait PoincareMap: Sync {
     }
 }
 
-fn image<M: PoincareMap + ?Sized>(map: &M, z: &[f64]) -> Result<Vec<f64>> {
+/// The image `S(z)` of `map`; a failed stride is an error.
+///
+/// # Errors
+/// [`Error::TrajectoryFailed`] if the stride fails (its time is not known here: NaN);
+/// integrator errors.
+pub fn next_point<M: PoincareMap + ?Sized>(map: &M, z: &[f64]) -> Result<Vec<f64>> {
     match map.apply(z, false)? {
         MapOutcome::Step { z, .. } => Ok(z),
         MapOutcome::Failed { mode } => Err(Error::TrajectoryFailed { mode, t: f64::NAN }),
     }
+}
+
+use next_point as image;
+
+/// Forward-difference (secant) Jacobian of the block `coords × coords` of `map` at `z`, the
+/// other coordinates frozen: column `j` is `(S(z + h_j e_{c_j}) − S(z))_coords / h_j` with
+/// `c_j = coords[j]`, `h_j = steps[j]` (one stride per column and one at `z`). First-order
+/// accurate, `O(h)`; what a reduced analysis on a few coordinates with finite perturbations
+/// measures (e.g. the report's `[θ, θ̇]` reading of Table 2.1).
+///
+/// # Errors
+/// [`Error::DimensionMismatch`] for `z` without `map.dim()` entries or `steps` not as long as
+/// `coords`; [`Error::InvalidCount`] for a coordinate outside the section; [`Error::NonFinite`]
+/// for a step that is zero or not finite; [`Error::TrajectoryFailed`] if a stride fails;
+/// integrator errors.
+pub fn secant_jacobian<M: PoincareMap + ?Sized>(
+    map: &M,
+    z: &[f64],
+    coords: &[usize],
+    steps: &[f64],
+) -> Result<DMatrix<f64>> {
+    crate::error::ensure_len("z (length)", z.len(), map.dim())?;
+    crate::error::ensure_len("steps (length)", steps.len(), coords.len())?;
+    for &c in coords {
+        if c >= map.dim() {
+            return Err(Error::InvalidCount {
+                name: "secant coordinate",
+                count: c,
+                min: 0,
+                max: map.dim().saturating_sub(1),
+            });
+        }
+    }
+    for &h in steps {
+        if h == 0.0 {
+            return Err(Error::NonFinite {
+                name: "secant step (zero)",
+                value: h,
+            });
+        }
+        ensure_finite("secant step", h)?;
+    }
+    let base = image(map, z)?;
+    let n = coords.len();
+    let mut jac = DMatrix::zeros(n, n);
+    for (j, (&c, &h)) in coords.iter().zip(steps).enumerate() {
+        let mut zp = z.to_vec();
+        zp[c] += h;
+        let out = image(map, &zp)?;
+        for (r, &cr) in coords.iter().enumerate() {
+            jac[(r, j)] = (out[cr] - base[cr]) / h;
+        }
+    }
+    Ok(jac)
 }
 
 /// The stride map of a hybrid system with a section chart. `W` may be a walker or a reference

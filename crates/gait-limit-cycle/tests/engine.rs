@@ -220,3 +220,44 @@ fn bisection_of_a_transition() {
     assert_eq!(bisect_transition(0.0, 1.0, 0, |_| Ok(true)).unwrap(), 0.5);
     assert!(bisect_transition(f64::NAN, 1.0, 3, |_| Ok(true)).is_err());
 }
+
+/// `z ↦ A z + b` with a fixed 3 × 3 `A`.
+struct Affine;
+
+impl PoincareMap for Affine {
+    fn dim(&self) -> usize {
+        3
+    }
+    fn apply(&self, z: &[f64], _jacobian: bool) -> gait_limit_cycle::Result<MapOutcome> {
+        let a = [[0.5, -0.25, 0.125], [0.75, 0.1, -0.5], [0.2, 0.3, 0.4]];
+        let z = (0..3)
+            .map(|i| (0..3).map(|j| a[i][j] * z[j]).sum::<f64>() + 1.0)
+            .collect();
+        Ok(MapOutcome::Step {
+            z,
+            duration: 1.0,
+            jacobian: None,
+        })
+    }
+}
+
+/// The secant Jacobian of an affine map is its matrix block, for any step (forward
+/// differences are exact on affine maps up to rounding, 1e-12 for steps ≥ 1e-3); bad
+/// coordinates and steps are typed errors.
+#[test]
+fn secant_jacobian_of_an_affine_map_is_its_block() {
+    let z = [0.3, -0.2, 0.9];
+    for h in [1e-3, 0.5] {
+        let j = gait_limit_cycle::secant_jacobian(&Affine, &z, &[2, 0], &[h, -h]).unwrap();
+        let want = [[0.4, 0.2], [0.125, 0.5]];
+        for r in 0..2 {
+            for c in 0..2 {
+                assert!((j[(r, c)] - want[r][c]).abs() < 1e-12, "{j}");
+            }
+        }
+    }
+    assert!(gait_limit_cycle::secant_jacobian(&Affine, &z, &[3], &[1e-3]).is_err());
+    assert!(gait_limit_cycle::secant_jacobian(&Affine, &z, &[0], &[0.0]).is_err());
+    assert!(gait_limit_cycle::secant_jacobian(&Affine, &z, &[0, 1], &[1e-3]).is_err());
+    assert!(gait_limit_cycle::secant_jacobian(&Affine, &z[..2], &[0], &[1e-3]).is_err());
+}

@@ -71,33 +71,8 @@ fn static_penetration_is_three_times_the_printed_value() {
 // 2. No damping maximises the dissipated energy
 // ---------------------------------------------------------------------------------------------
 
-/// Restitution e = v_out / v₀ of a mass hitting the n = 1 Hunt–Crossley ground at v₀ with
-/// α = λ/K, no gravity. From m u du/dz = −z (K + λ u) (u = ż), integrated from entry (z = 0,
-/// u = v₀) to exit (z = 0, u = −v_out), `∫ u/(K + λu) du = 0`:
-///
-/// ```text
-/// x (1 + e) = ln((1 + x) / (1 − x e)),   x = α v₀,   0 < x e < 1
-/// ```
-///
-/// solved by bisection on e ∈ (0, min(1, 1/x)).
-fn restitution(x: f64) -> f64 {
-    let g = |e: f64| ((1.0 + x) / (1.0 - x * e)).ln() - x * (1.0 + e);
-    let (mut lo, mut hi) = (0.0, (1.0 / x).min(1.0) * (1.0 - 1e-15));
-    if g(hi) < 0.0 {
-        return hi; // not reached for x > 0 (g → +∞ as x e → 1 or g(1) = ln((1+x)/(1−x)) − 2x > 0)
-    }
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if g(mid) < 0.0 {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
-}
-
-/// The same restitution by RK4 in time through the impact (the chapter's measurement).
+/// The restitution by RK4 in time through the impact: a second derivation of the closed form
+/// [`HuntCrossley::restitution`].
 fn restitution_rk4(c: &HuntCrossley, m: f64, v0: f64) -> f64 {
     let acc = |z: f64, zd: f64| -c.force(z, zd) / m;
     let (mut z, mut zd) = (0.0_f64, v0);
@@ -128,13 +103,23 @@ fn hunt_crossley_restitution_decreases_monotonically_with_damping() {
     let k = 1e6;
     let v0 = 0.3;
     // the closed form against the time integration at three dampings (RK4 at 2e-8 s resolves
-    // the ≈ 1-ms impact; the exit time is found to one step, |Δe| ≲ h |z̈|/v₀ ≈ 1e-4)
-    for lam in [1e4, 3e5, 1e6] {
-        let c = HuntCrossley::new(k, lam, 1.0).unwrap();
+    // the ≈ 1-ms impact; the exit time is found to one step, |Δe| ≲ h |z̈|/v₀ ≈ 1e-4), and with
+    // the exponent n = 1.5 (the closed form does not depend on n or the mass)
+    for (lam, n) in [(1e4, 1.0), (3e5, 1.0), (1e6, 1.0), (3e5, 1.5)] {
+        let c = HuntCrossley::new(k, lam, n).unwrap();
         let e_ode = restitution_rk4(&c, m, v0);
-        let e_cf = restitution(lam / k * v0);
-        assert!((e_ode - e_cf).abs() < 1e-3, "λ = {lam}: {e_ode} vs {e_cf}");
+        let e_cf = c.restitution(v0).unwrap();
+        assert!(
+            (e_ode - e_cf).abs() < 1e-3,
+            "λ = {lam}, n = {n}: {e_ode} vs {e_cf}"
+        );
     }
+    let restitution = |x: f64| {
+        HuntCrossley::new(k, x * k / v0, 1.0)
+            .unwrap()
+            .restitution(v0)
+            .unwrap()
+    };
     // the small-damping limit of the closed form: e ≈ 1 − (2/3) x (Hunt & Crossley 1975)
     let x = 1e-4;
     assert!((1.0 - restitution(x) - 2.0 / 3.0 * x).abs() < 1e-2 * x);
@@ -147,10 +132,20 @@ fn hunt_crossley_restitution_decreases_monotonically_with_damping() {
     for w in es.windows(2) {
         assert!(w[1] < w[0], "restitution not decreasing: {w:?}");
     }
-    let x_report = 5.2e7 / 1e6 * v0;
-    let loss_report = 1.0 - restitution(x_report).powi(2);
-    let loss_more = 1.0 - restitution(10.0 * x_report).powi(2);
+    let report = HuntCrossley::report_d5_1();
+    let loss_report = report.impact_dissipated_fraction(v0).unwrap();
+    let more = HuntCrossley::new(1e6, 5.2e8, 1.0).unwrap();
+    let loss_more = more.impact_dissipated_fraction(v0).unwrap();
     assert!(loss_report > 0.99 && loss_more > loss_report);
+    // no damping: elastic; bad velocities are typed errors
+    assert_eq!(
+        HuntCrossley::new(k, 0.0, 1.0)
+            .unwrap()
+            .restitution(v0)
+            .unwrap(),
+        1.0
+    );
+    assert!(report.restitution(0.0).is_err() && report.restitution(f64::NAN).is_err());
 }
 
 // ---------------------------------------------------------------------------------------------

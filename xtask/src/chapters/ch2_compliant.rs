@@ -8,8 +8,8 @@
 use gait_limit_cycle as glc;
 use glc::compliant::{
     CompliantCycle, CompliantMap, CompliantOptions, CompliantOutcome, CompliantParams,
-    CompliantWalker, GaitOptions, HuntCrossley, SectionCoords, StrideStart, TangentialLaw,
-    seed_from_rigid,
+    CompliantWalker, GaitOptions, HuntCrossley, SectionCoords, StiffnessSchedule, StrideStart,
+    TangentialLaw, seed_from_rigid,
 };
 use glc::{
     BasinCriterion, CompassWalker, FixedPointOptions, Periodicity, StrideMap, StrideOptions,
@@ -186,25 +186,8 @@ fn secant_eigs(
     opts: &CompliantOptions,
 ) -> glc::Result<[f64; 4]> {
     let map = CompliantMap::full(w, opts.clone());
-    let base = map_image(&map, z)?;
-    let mut j = nalgebra::DMatrix::zeros(2, 2);
-    for (c, scale) in [0.4, 0.8].into_iter().enumerate() {
-        let mut zp = z.to_vec();
-        zp[c] += h * scale;
-        let out = map_image(&map, &zp)?;
-        for r in 0..2 {
-            j[(r, c)] = (out[r] - base[r]) / (h * scale);
-        }
-    }
+    let j = glc::secant_jacobian(&map, z, &[0, 1], &[h * 0.4, h * 0.8])?;
     Ok(eig_pair(&j))
-}
-
-/// The image of `z` under `map`; a fall is an error.
-fn map_image(map: &impl glc::PoincareMap, z: &[f64]) -> glc::Result<Vec<f64>> {
-    match map.apply(z, false)? {
-        glc::MapOutcome::Step { z, .. } => Ok(z),
-        glc::MapOutcome::Failed { mode } => Err(glc::Error::TrajectoryFailed { mode, t: f64::NAN }),
-    }
 }
 
 /// Integrator options of the BDF reading of Table 2.1: the report's method (backward
@@ -231,7 +214,7 @@ struct BdfReading {
 /// walk cannot settle on it.)
 fn bdf_reading(w: &CompliantWalker, z: &[f64], hs: &[f64]) -> glc::Result<BdfReading> {
     let map = CompliantMap::full(w, bdf_opts());
-    let next = map_image(&map, z)?;
+    let next = glc::next_point(&map, z)?;
     let residual = next
         .iter()
         .zip(z)
@@ -345,33 +328,6 @@ fn period_two_multipliers(
 // ---------------------------------------------------------------------------------------
 // §2.2.1 contact
 // ---------------------------------------------------------------------------------------
-
-/// Energy dissipated by one normal impact of a point mass `m` (kg) hitting the
-/// Hunt–Crossley ground at `v0` (m/s), fraction of the impact kinetic energy (RK4, 1e-7 s).
-fn impact_loss_fraction(c: &HuntCrossley, m: f64, v0: f64) -> f64 {
-    let f = |z: f64, zd: f64| -> f64 { -c.force(z, zd) / m };
-    let (mut z, mut zd) = (0.0_f64, v0);
-    let h = 1e-7;
-    for _ in 0..2_000_000 {
-        let k1 = (zd, f(z, zd));
-        let k2 = (
-            zd + 0.5 * h * k1.1,
-            f(z + 0.5 * h * k1.0, zd + 0.5 * h * k1.1),
-        );
-        let k3 = (
-            zd + 0.5 * h * k2.1,
-            f(z + 0.5 * h * k2.0, zd + 0.5 * h * k2.1),
-        );
-        let k4 = (zd + h * k3.1, f(z + h * k3.0, zd + h * k3.1));
-        z += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
-        zd += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
-        if z <= 0.0 || (zd.abs() < 1e-9 && c.force(z, zd) < 1e-12) {
-            break;
-        }
-    }
-    let out = if z <= 0.0 { zd * zd } else { 0.0 };
-    1.0 - out / (v0 * v0)
-}
 
 /// A claim's note extended by a sentence.
 trait NoteAppend {
@@ -487,15 +443,15 @@ fn contact(ctx: &Ctx) -> Result<ChapterPart> {
     let lambdas: Vec<f64> = (0..n_lam)
         .map(|k| 10f64.powf(5.0 + 5.0 * k as f64 / (n_lam - 1) as f64))
         .collect();
-    let m_eff = p.hip_mass + p.foot_mass;
     let losses: Vec<(f64, f64)> = lambdas
         .iter()
         .map(|&l| {
-            let c = HuntCrossley::new(p.contact.stiffness, l, 1.0).expect("valid");
-            (l, impact_loss_fraction(&c, m_eff, v0))
+            let c = HuntCrossley::new(p.contact.stiffness, l, 1.0)?;
+            Ok((l, c.impact_dissipated_fraction(v0)?))
         })
-        .collect();
-    let report_loss = impact_loss_fraction(&p.contact, m_eff, v0);
+        .collect::<glc::Result<_>>()
+        .map_err(&e)?;
+    let report_loss = p.contact.impact_dissipated_fraction(v0).map_err(&e)?;
     let best_loss = losses.iter().map(|l| l.1).fold(report_loss, f64::max);
     let n_incr = losses
         .windows(2)
@@ -517,8 +473,9 @@ fn contact(ctx: &Ctx) -> Result<ChapterPart> {
         )
         .because(Cause::erratum("ch2.erratum.compliant_damping_maximum"))
         .note(format!(
-            "Point mass M + m = 3.1 kg hitting the ground at {v0} m/s: dissipated fraction \
-             {report_loss:.6} at λ = 5.2·10⁷, largest {best_loss:.6} at λ = 10¹⁰; it grows with \
+            "A body hitting the ground at {v0} m/s (closed form of the Hunt–Crossley \
+             restitution, independent of the mass): dissipated fraction {report_loss:.6} at \
+             λ = 5.2·10⁷, largest {best_loss:.6} at λ = 10¹⁰; it grows with \
              λ in {n_incr} of {} consecutive pairs (no interior maximum).",
             losses.len() - 1
         )),
@@ -3001,19 +2958,6 @@ fn schedule_cell(gamma: f64, k: Option<f64>, quick: bool) -> glc::Result<Schedul
     Ok(cell)
 }
 
-/// Least-squares line `K = a + b γ` through `(γ, K)` points; `(a, b)`.
-fn fit_line(pts: &[(f64, f64)]) -> (f64, f64) {
-    let n = pts.len() as f64;
-    let (mx, my) = (
-        pts.iter().map(|p| p.0).sum::<f64>() / n,
-        pts.iter().map(|p| p.1).sum::<f64>() / n,
-    );
-    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
-    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    let b = if sxx > 0.0 { sxy / sxx } else { 0.0 };
-    (my - b * mx, b)
-}
-
 /// Spread of robustness over slopes: `1 − min/max` (0: constant; 1: fails somewhere).
 fn spread(r: &[f64]) -> f64 {
     let max = r.iter().copied().fold(0.0, f64::max);
@@ -3136,9 +3080,17 @@ fn stiffness_schedule(ctx: &Ctx) -> Result<ChapterPart> {
         })
         .collect();
     // ... then a least-squares line K(γ) = a + b γ, clamped to the grid's K range
-    let (a, b) = fit_line(&argmax);
     let (k_lo, k_hi) = (ks[0], ks[ks.len() - 1]);
-    let schedule = |g: f64| (a + b * g).clamp(k_lo, k_hi);
+    let line = StiffnessSchedule::fit_line(&argmax, [k_lo, k_hi]).map_err(&e)?;
+    let StiffnessSchedule::Line {
+        intercept: a,
+        slope: b,
+        ..
+    } = line
+    else {
+        unreachable!("fit_line gives a line")
+    };
+    let schedule = |g: f64| line.stiffness_at(g);
     // the best fixed K: largest worst-case robustness over the fit slopes
     let worst = |k: f64| {
         slopes
@@ -3155,16 +3107,8 @@ fn stiffness_schedule(ctx: &Ctx) -> Result<ChapterPart> {
         })
         .expect("non-empty K grid");
     // second rule: a lookup table, the argmax K of the nearest fit slope (ties: the lower)
-    let lookup = |g: f64| {
-        argmax
-            .iter()
-            .fold(None::<(f64, f64)>, |b, p| match b {
-                Some(b) if (b.0 - g).abs() <= (p.0 - g).abs() + 1e-12 => Some(b),
-                _ => Some(*p),
-            })
-            .expect("non-empty slopes")
-            .1
-    };
+    let table = StiffnessSchedule::lookup(&argmax).map_err(&e)?;
+    let lookup = |g: f64| table.stiffness_at(g);
     // phase 2: both schedules at every slope (fit and mid slopes), fixed K at the mid slopes
     let eval: Vec<f64> = {
         let mut v: Vec<f64> = slopes.iter().chain(&mids).copied().collect();

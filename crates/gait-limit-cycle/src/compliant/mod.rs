@@ -21,6 +21,7 @@ mod dynamics;
 mod gait;
 mod model;
 mod params;
+mod schedule;
 mod section;
 mod sensitivity;
 mod stride;
@@ -32,6 +33,7 @@ pub use model::{
 pub use params::{
     CompliantParams, HuntCrossley, LegSpring, TANGENTIAL_REFERENCE_DEPTH, TangentialLaw,
 };
+pub use schedule::StiffnessSchedule;
 pub use section::{
     CompliantCycle, CompliantMap, FrozenBlock, MAX_TRANSIENT_STRIDES, SectionCoords,
     seed_from_rigid,

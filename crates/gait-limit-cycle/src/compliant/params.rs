@@ -82,6 +82,61 @@ impl HuntCrossley {
     pub fn static_penetration(&self, w: f64) -> f64 {
         (w / self.stiffness).powf(1.0 / self.exponent)
     }
+
+    /// Coefficient of restitution `e = v_out/v₀` of a body hitting this ground at the speed
+    /// `v₀ > 0` (m/s) without other forces during the impact. From `m u du/dz = −zⁿ (K + λ u)` (u = ż),
+    /// integrated from entry (z = 0, u = v₀) to exit (z = 0, u = −v_out), the right side
+    /// vanishes and `∫ u/(K + λu) du = 0` (Hunt & Crossley 1975; Marhefka & Orin 1999):
+    ///
+    /// ```text
+    /// x (1 + e) = ln((1 + x) / (1 − x e)),   x = λ v₀ / K,   0 < x e < 1
+    /// ```
+    ///
+    /// independent of the mass and of the exponent n; `e ≈ 1 − 2x/3` for small x, `e = 1`
+    /// without damping, decreasing monotonically towards 0 as x grows. The force stays
+    /// positive up to the exit (`K + λu > 0` ⇔ `x e < 1`), so the no-adhesion clip never acts.
+    /// Solved by bisection on `e ∈ (0, min(1, 1/x))` to the spacing of f64.
+    ///
+    /// # Errors
+    /// [`Error::NonPositive`] for a `v₀` that is not > 0 ([`Error::NonFinite`] if not finite).
+    ///
+    /// ```
+    /// use gait_limit_cycle::compliant::HuntCrossley;
+    /// let e = HuntCrossley::report_d5_1().restitution(0.3)?; // x = 15.6
+    /// assert!(e > 0.0 && e < 0.07);
+    /// # Ok::<(), gait_limit_cycle::Error>(())
+    /// ```
+    pub fn restitution(&self, v0: f64) -> Result<f64> {
+        ensure_positive("impact velocity", v0)?;
+        let x = self.damping * v0 / self.stiffness;
+        if x == 0.0 {
+            return Ok(1.0);
+        }
+        let g = |e: f64| ((1.0 + x) / (1.0 - x * e)).ln() - x * (1.0 + e);
+        let (mut lo, mut hi) = (0.0_f64, (1.0 / x).min(1.0));
+        // g(0) = ln(1 + x) − x < 0; g → +∞ as x e → 1, and g(1) = ln((1+x)/(1−x)) − 2x > 0
+        for _ in 0..crate::analysis::MAX_BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if g(mid) < 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Ok(0.5 * (lo + hi))
+    }
+
+    /// Fraction `1 − e²` of the impact's kinetic energy dissipated by the ground
+    /// ([`Self::restitution`]).
+    ///
+    /// # Errors
+    /// As [`Self::restitution`].
+    pub fn impact_dissipated_fraction(&self, v0: f64) -> Result<f64> {
+        Ok(1.0 - self.restitution(v0)?.powi(2))
+    }
 }
 
 /// The tangential (no-slip) contact law; the report does not give one (§2.2.1).
