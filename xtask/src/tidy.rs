@@ -222,7 +222,8 @@ pub fn workspace_root() -> PathBuf {
 
 /// Experiment code wires, the libraries compute: the violations in one source file of
 /// `xtask/src/chapters/` (`name` for the messages). Flags the step-by-step ODE API
-/// (`stepper(`, `Stepper`, `.step()`), a hand-written integrator (`fn rk4`, `fn euler`), and a
+/// (`stepper(`, `Stepper`, `.step()`), a hand-written integrator (`fn rk4`, `fn euler`, an
+/// RK4 update `… 6.0 * (k1 …`), and a
 /// walk loop: a `for`/`while`/`loop` whose body applies a stride or a map (`.stride(`,
 /// `stride_from(`, `simulate_stride(`, `.apply(`) and assigns a variable declared before the
 /// loop (`x = …`, the state carried to the next pass). Loops of independent evaluations
@@ -236,7 +237,14 @@ pub fn check_experiment_code(name: &str, source: &str) -> Vec<String> {
         if t.starts_with("//") {
             continue;
         }
-        for pat in ["stepper(", "Stepper", ".step()", "fn rk4", "fn euler"] {
+        for pat in [
+            "stepper(",
+            "Stepper",
+            ".step()",
+            "fn rk4",
+            "fn euler",
+            "6.0 * (k1",
+        ] {
             if t.contains(pat) {
                 bad.push(format!(
                     "{name}:{}: `{pat}`: integration loops belong in the libraries",

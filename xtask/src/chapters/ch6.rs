@@ -2176,7 +2176,13 @@ fn sec_6_2_disturbance(ctx: &Ctx) -> Result<ChapterPart> {
 /// mass on a massless leg), from 1° until the leg is 20° from vertical. Returns rows
 /// (t, φ, zmp_x, signed distance), the minimum signed distance and the number of samples in
 /// which the ZMP is strictly inside the foot with a positive normal force.
-fn falling_pendulum(ankle_h: f64, dt: f64) -> LibResult<(Vec<Vec<f64>>, f64, usize)> {
+fn falling_pendulum(
+    id: &'static str,
+    ankle_h: f64,
+    dt: f64,
+) -> Result<(Vec<Vec<f64>>, f64, usize)> {
+    use phs_core::ode::{Direction, EventFn, FnSystem, Method, SolverOptions, StopReason, solve};
+    let err = lib_err(id);
     let (mass, len, g0) = (50.0, 1.0, STANDARD_GRAVITY);
     let foot = [
         Point3::new(-0.1, -0.05, 0.0),
@@ -2185,14 +2191,39 @@ fn falling_pendulum(ankle_h: f64, dt: f64) -> LibResult<(Vec<Vec<f64>>, f64, usi
         Point3::new(-0.1, 0.05, 0.0),
     ];
     let plane = GroundPlane::horizontal();
-    let poly = SupportPolygon::new(&foot, plane, 1e-9)?;
+    let poly = SupportPolygon::new(&foot, plane, 1e-9).map_err(&err)?;
     let ankle = Point3::new(0.0, 0.0, ankle_h);
     let rhs = |phi: f64| g0 / len * phi.sin();
-    let (mut phi, mut om, mut t) = (1f64.to_radians(), 0.0, 0.0);
+    // φ̈ = (g/L) sin φ from 1° at rest by RK4 at the fixed step dt, until φ reaches 20°
+    let leg = FnSystem::new(2, |_t: f64, x: &[f64], dx: &mut [f64]| {
+        dx[0] = x[1];
+        dx[1] = rhs(x[0]);
+    });
+    let tipped = EventFn::new(Direction::Rising, |_t: f64, x: &[f64]| {
+        x[0] - 20f64.to_radians()
+    });
+    let opts = SolverOptions::default()
+        .with_fixed_step(dt)
+        .and_then(|o| o.with_max_steps(1_000_000))
+        .map_err(|x| HarnessError::experiment(id, x))?;
+    let sol = solve(
+        Method::Rk4,
+        &leg,
+        0.0,
+        &[1f64.to_radians(), 0.0],
+        10.0,
+        &tipped,
+        &opts,
+    )
+    .map_err(|x| HarnessError::experiment(id, x))?;
+    // the samples before the leg reaches 20° (the last recorded state is the event's)
+    let n = sol.t.len() - usize::from(matches!(sol.stop, StopReason::Event { .. }));
     let mut rows = Vec::new();
     let mut min_d = f64::INFINITY;
     let mut inside = 0usize;
-    while phi < 20f64.to_radians() {
+    for k in 0..n {
+        let (t, st) = (sol.t[k], sol.state(k));
+        let (phi, om) = (st[0], st[1]);
         // point mass on the leg: c = ankle + L (sin φ, 0, cos φ), a_C from φ, φ̇, φ̈
         let acc = rhs(phi);
         let (s, c) = phi.sin_cos();
@@ -2204,22 +2235,16 @@ fn falling_pendulum(ankle_h: f64, dt: f64) -> LibResult<(Vec<Vec<f64>>, f64, usi
             a_c,
             Vector3::zeros(),
             CentroidalMotion::gravity_down_z(),
-        )?;
-        let z = body.zmp(&Wrench::zero(), &plane, &ZmpOptions::default())?;
+        )
+        .map_err(&err)?;
+        let z = body
+            .zmp(&Wrench::zero(), &plane, &ZmpOptions::default())
+            .map_err(&err)?;
         let d = poly.signed_distance(&z.point);
         min_d = min_d.min(d);
         inside +=
             usize::from(poly.location(&z.point) == PolygonLocation::Inside && z.normal_force > 0.0);
         rows.push(vec![t, phi, z.point.x, d]);
-        // RK4 step of φ̈ = (g/L) sin φ
-        let f = |p: f64, w: f64| (w, rhs(p));
-        let k1 = f(phi, om);
-        let k2 = f(phi + 0.5 * dt * k1.0, om + 0.5 * dt * k1.1);
-        let k3 = f(phi + 0.5 * dt * k2.0, om + 0.5 * dt * k2.1);
-        let k4 = f(phi + dt * k3.0, om + dt * k3.1);
-        phi += dt / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
-        om += dt / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
-        t += dt;
     }
     Ok((rows, min_d, inside))
 }
@@ -2326,12 +2351,12 @@ fn sec_6_2_polygon(ctx: &Ctx) -> Result<ChapterPart> {
     let id = "ch6.sec_6_2_support_polygon";
     let err = lib_err(id);
     let dt = ctx.pick(2e-3, 5e-4);
-    let (rows, min_d, _) = falling_pendulum(0.08, dt).map_err(&err)?;
+    let (rows, min_d, _) = falling_pendulum(id, 0.08, dt)?;
     let t_fall = rows.last().map(|r| r[0]).unwrap_or(f64::NAN);
     let mut sens = Vec::new();
     let (mut inside, mut samples) = (0usize, 0usize);
     for &h in &ANKLE_HEIGHTS {
-        let (r, m, ins) = falling_pendulum(h, dt).map_err(&err)?;
+        let (r, m, ins) = falling_pendulum(id, h, dt)?;
         sens.push((h, m));
         inside += ins;
         samples += r.len();
