@@ -26,9 +26,10 @@ const USAGE: &str = "usage:
       Results are cached per experiment in DIR/.cache/ (keyed by mode, build and input data):
       a run computes only what is missing or stale, and a run of some experiments merges them
       into the report with the cached results of all others; when nothing changed, DIR is left
-      untouched. A full run takes about 5 minutes on 2 cores, a run with nothing to compute a
-      second.
-      --quick: reduced grids (what `cargo test` runs; 15 s on 2 cores).
+      untouched. On 2 cores a full run takes 6 to 9 minutes (idle to busy with other builds),
+      a run with nothing to compute half a second.
+      --quick: reduced grids (what `cargo test` runs): 28 s on 2 cores busy with other builds
+      (17 s of CPU time).
       --fresh: recompute the chosen experiments even when their cached results are current.
       --wait: if another run is writing into DIR, wait for it instead of failing.
       --check: fail if docs/reproduction.md differs from this run's REPORT.md.
