@@ -10,8 +10,8 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use hexapod_cpg::{
-    Cpg, CpgCommand, CpgParams, Gait, Hexapod, HexapodParams, HipMap, LegConcept, Metrics,
-    OscillatorModel, RunOptions, RunOutcome,
+    Cpg, CpgCommand, CpgParams, Gait, Hexapod, HexapodParams, HipMap, Integrator, LegConcept,
+    Metrics, OscillatorModel, RunOptions, RunOutcome,
 };
 use phs_core::ode::SolverOptions;
 
@@ -116,13 +116,27 @@ fn hexapod(concept: LegConcept, k_leg: f64, freq: f64) -> hexapod_cpg::Result<He
     Design::at(k_leg, freq).hexapod(concept)
 }
 
+/// The step of the linearly implicit integrator (ROS2) of every hexapod run (s): the step at
+/// which the forward velocity and the positive actuator work per stance of all three concepts
+/// are within 1 % of a DOPRI5 run at rtol 1e-9 on the nominal tripod
+/// (docs/models/hexapod.md#integrators).
+pub(super) const STEP: f64 = 2.5e-4;
+
+/// The sentence on the integrator that the notes of the hexapod experiments end with.
+pub(super) const INTEGRATOR_NOTE: &str = " Integration: the linearly implicit ROS2 method at a \
+     fixed 0.25 ms step (docs/models/hexapod.md#experiments-integrator), whose velocity and \
+     energy per stance are within 1 % of a tight reference on the nominal 1.2 s runs; the claims \
+     whose verdict differs from the DOPRI5 (rtol 1e-5) runs of earlier versions are listed with \
+     both values in docs/models/hexapod.md#integrator-switch.";
+
 /// The run options of the tripod runs and of the grid: 3 s with 1.5 s settling (quick mode:
-/// 0.5 s with 0.25 s).
+/// 0.5 s with 0.25 s), the linearly implicit integrator at [`STEP`].
 pub(super) fn run_options(ctx: &Ctx) -> RunOptions {
     RunOptions {
         duration: ctx.pick(0.5, 3.0),
         settle: ctx.pick(0.25, 1.5),
         sample_dt: 0.005,
+        integrator: Integrator::LinearlyImplicit { step: STEP },
         ..RunOptions::default()
     }
 }
@@ -288,18 +302,19 @@ struct Cell {
     f: f64,
     metrics: Option<Metrics>,
     fell_at: Option<f64>,
+    /// |ledger residual| (with the numerical-dissipation line) / throughput.
     ledger_residual_rel: f64,
+    /// The numerical-dissipation line / throughput (signed: negative if the scheme added
+    /// energy).
+    numerical_share: f64,
 }
 
 fn simulate(id: &str, concept: LegConcept, k: f64, f: f64, opts: &RunOptions) -> Result<Cell> {
     let err = |e: hexapod_cpg::Error| HarnessError::experiment(id, e);
     let hex = hexapod(concept, k, f).map_err(err)?;
     let r = hex.run(opts).map_err(err)?;
-    let b = &r.ledger_end;
-    let throughput = b.actuator_positive - b.actuator_negative
-        + b.leg_damping
-        + b.decoupler_damping
-        + b.contact_dissipation;
+    let (a, b) = (&r.ledger_initial, &r.ledger_end);
+    let throughput = b.throughput(a).max(1e-12);
     Ok(Cell {
         concept,
         k,
@@ -309,7 +324,8 @@ fn simulate(id: &str, concept: LegConcept, k: f64, f: f64, opts: &RunOptions) ->
             RunOutcome::Completed => None,
             RunOutcome::Fell { t, .. } => Some(t),
         },
-        ledger_residual_rel: b.residual(&r.ledger_initial).abs() / throughput.max(1e-12),
+        ledger_residual_rel: b.residual(a).abs() / throughput,
+        numerical_share: (b.numerical_dissipation - a.numerical_dissipation) / throughput,
     })
 }
 
@@ -324,9 +340,13 @@ fn tripod(ctx: &Ctx) -> Result<ChapterPart> {
     part.note = format!(
         "The nominal open-loop tripod (k_leg = {NOMINAL_K} N/m, ν = {NOMINAL_F} Hz, R = \
          {AMPLITUDE} rad) of the three leg concepts; checks of our multibody model, which the \
-         report (no ledger, no equations) does not give. Ledger residual = |ΔE_stored − W_act + D| \
-         relative to the energy throughput of the run. The report's reason for dropping concept \
-         3 is judged over stiffness × frequency by ch2.hexapod_concept_3_internal."
+         report (no ledger, no equations) does not give. The runs use the linearly implicit \
+         integrator (ROS2, fixed step {step_ms} ms; docs/models/hexapod.md#integrators), whose own \
+         energy error is booked step by step as the ledger line D_numerical. Ledger residual = \
+         |ΔE_stored − W_act + D + D_numerical| relative to the energy throughput of the run \
+         (|W_act⁺| + |W_act⁻| + D + |D_numerical|). The report's reason for dropping concept \
+         3 is judged over stiffness × frequency by ch2.hexapod_concept_3_internal.{INTEGRATOR_NOTE}",
+        step_ms = STEP * 1e3
     );
     #[derive(Serialize)]
     struct Row {
@@ -338,11 +358,17 @@ fn tripod(ctx: &Ctx) -> Result<ChapterPart> {
         height_rms_m: Option<f64>,
         pitch_rms_rad: Option<f64>,
         internal_motion_rms: Option<f64>,
+        numerical_dissipation_share: f64,
     }
     let mut snap = Vec::new();
-    /// Ledger closure bound at rtol 1e-5: the residual is the integration error, ~1e-5 of the
-    /// energy throughput; 1e-3 leaves margin for the non-smooth contact and saturation laws.
-    const LEDGER_BOUND: f64 = 1e-3;
+    /// Ledger closure bound: with the numerical-dissipation line booked per step the ledger
+    /// closes to round-off (~1e-15 of the throughput); 1e-6 is the closure the library states
+    /// and tests.
+    const LEDGER_BOUND: f64 = 1e-6;
+    /// Bound (ours) on the energy the integrator removes or adds, relative to the throughput:
+    /// at the chosen step it must be a small correction to the physical lines (1 %, the bound
+    /// of the library's test of the line).
+    const NUMERICAL_BOUND: f64 = 0.01;
     for c in &cells {
         let n = c.concept.number();
         part.claims.push(
@@ -351,15 +377,48 @@ fn tripod(ctx: &Ctx) -> Result<ChapterPart> {
                 2,
                 format!(
                     "concept {n}: the energy ledger (actuator work ±, joint and contact springs, \
-                 dampers, contact dissipation, kinetic and potential energy) closes"
+                 dampers, contact dissipation, kinetic and potential energy, numerical \
+                 dissipation) closes to 1e-6 of the throughput"
                 ),
                 c.ledger_residual_rel,
                 LEDGER_BOUND,
                 "",
             )
             .because(Cause::unexplained(
-                "the ledger is integrated with the motion at rtol 1e-5; a larger residual means \
-                 an energy term missing from the ledger or a solver failure, not yet located",
+                "the numerical-dissipation line is booked per step from the stored energies, so \
+                 the ledger closes by construction; a larger residual means an energy term \
+                 missing from the ledger or a solver failure, not yet located",
+            )),
+        );
+        part.claims.push(
+            Claim::check_bound(
+                format!("ch2.hexapod_tripod.concept_{n}_numerical_dissipation"),
+                2,
+                format!(
+                    "concept {n}: the energy the integrator removes (the ledger's numerical \
+                     dissipation line) is below 1 % of the throughput"
+                ),
+                c.numerical_share.abs(),
+                NUMERICAL_BOUND,
+                "",
+            )
+            .because(Cause::unexplained(
+                "the line shrinks with the step (library test: at least 2× from 0.5 to 0.25 ms); \
+                 a larger share at this step was not investigated",
+            ))
+            .note(format!(
+                "D_numerical = {:.3} % of the throughput ({}: the scheme {} energy)",
+                c.numerical_share * 100.0,
+                if c.fell_at.is_some() {
+                    "until the fall"
+                } else {
+                    "whole run"
+                },
+                if c.numerical_share >= 0.0 {
+                    "removes"
+                } else {
+                    "adds"
+                }
             )),
         );
         let m = c.metrics;
@@ -372,6 +431,7 @@ fn tripod(ctx: &Ctx) -> Result<ChapterPart> {
             height_rms_m: m.map(|m| m.height_rms),
             pitch_rms_rad: m.map(|m| m.pitch_rms),
             internal_motion_rms: m.map(|m| m.internal_motion_rms),
+            numerical_dissipation_share: c.numerical_share,
         });
     }
     // Sensitivity to the friction regularisation (docs/models/hexapod.md): halve v_s, for
@@ -731,7 +791,7 @@ fn claims<'a>(
          missing from the report's text, so every claim is a statement of §2.3.3 judged over the \
          whole grid it covers, with the threshold fixed before the run (docs/models/hexapod.md#judging). \
          Our robot is our own model of the report's, whose geometry and gait parameters are not \
-         given (docs/models/hexapod.md).",
+         given (docs/models/hexapod.md).{INTEGRATOR_NOTE}",
         ks.iter()
             .map(|k| format!("{k}"))
             .collect::<Vec<_>>()
@@ -1065,7 +1125,9 @@ fn claims<'a>(
                 DOC_LEGS,
                 format!(
                     "ε over the standing runs {lo:.2}–{hi:.2}; the verdict per frequency is in \
-                     the note; {}; {GEOMETRY_FIXED}",
+                     the note; {}; {GEOMETRY_FIXED}; which runs near the stability edge stand \
+                     (and so which pairs are compared) depends on the integrator \
+                     (docs/models/hexapod.md#integrator-switch)",
                     sens.text(
                         "ε",
                         |m| m.specific_resistance,

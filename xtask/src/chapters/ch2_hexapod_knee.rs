@@ -9,12 +9,12 @@
 
 use serde::Serialize;
 
-use hexapod_cpg::{Hexapod, JointKind, LegConcept, RunOptions};
-use phs_core::ode::{Direction, EventFunctions, Method, Record, SolverOptions, StopReason, solve};
+use hexapod_cpg::{FallCause, JointKind, LegConcept, RunOptions, RunOutcome};
 
 use super::Experiment;
 use super::ch2_hexapod::{
-    DAMPING_FACTORS, Design, GEOMETRY_FIXED, TENDENCY, par_runs, ratio, run_options, slope, three,
+    DAMPING_FACTORS, Design, GEOMETRY_FIXED, INTEGRATOR_NOTE, TENDENCY, par_runs, ratio,
+    run_options, slope, three,
 };
 use crate::harness::plot::{Heatmap, Plot, panel};
 use crate::harness::{
@@ -87,28 +87,6 @@ fn leg_joints(d: &Design, concept: LegConcept) -> hexapod_cpg::Result<Vec<(usize
             (off + j, t)
         })
         .collect())
-}
-
-/// Fall and flip events, as `Hexapod::run`'s.
-struct Falls<'a> {
-    hex: &'a Hexapod,
-    opts: RunOptions,
-}
-
-impl EventFunctions for Falls<'_> {
-    fn count(&self) -> usize {
-        2
-    }
-    fn eval(&self, _t: f64, x: &[f64], g: &mut [f64]) {
-        let mb = self.hex.multibody();
-        let pose = mb.base_pose(&x[..mb.nq()]);
-        let r = pose.rotation.to_rotation_matrix();
-        g[0] = pose.translation.vector.z - self.opts.fall_height;
-        g[1] = r.matrix()[(2, 2)] - self.opts.max_tilt.cos();
-    }
-    fn direction(&self, _i: usize) -> Direction {
-        Direction::Falling
-    }
 }
 
 /// Result of one cell.
@@ -190,30 +168,39 @@ fn simulate_damped(
         .hexapod_with(concept, |p| p.leg_damping *= damping)
         .map_err(err)?;
     let joints = leg_joints(&d, concept).map_err(err)?;
-    let x0 = hex.initial_state(clearance).map_err(err)?;
-    let n = (opts.duration / SAMPLE_DT).floor() as usize;
-    let times: Vec<f64> = (1..=n).map(|i| i as f64 * SAMPLE_DT).collect();
-    let so = SolverOptions::new(opts.rtol, opts.atol)
-        .and_then(|s| s.with_max_steps(opts.max_steps))
-        .map_err(|e| HarnessError::experiment(ID, e))?
-        .with_record(Record::Times(times));
-    let ev = Falls {
-        hex: &hex,
-        opts: *opts,
+    // the library's run, sampled every SAMPLE_DT with the full states kept
+    let run = hex
+        .run(&RunOptions {
+            sample_dt: SAMPLE_DT,
+            clearance,
+            record_states: true,
+            ..*opts
+        })
+        .map_err(err)?;
+    let (fell_at, fall_event) = match run.outcome {
+        RunOutcome::Completed => (None, None),
+        RunOutcome::Fell { t, cause } => (
+            Some(t),
+            Some(match cause {
+                FallCause::BodyOnGround { .. } => 0,
+                FallCause::Flipped { .. } => 1,
+            }),
+        ),
     };
-    let sol = solve(Method::Dopri5, &hex, 0.0, &x0, opts.duration, &ev, &so)
-        .map_err(|e| HarnessError::experiment(ID, e))?;
-    let (fell_at, fall_event) = match sol.stop {
-        StopReason::ReachedEnd => (None, None),
-        StopReason::Event { t, index } => (Some(t), Some(index)),
-    };
+    let states: Vec<(f64, &[f64])> = run
+        .samples
+        .iter()
+        .zip(&run.states)
+        .map(|(s, x)| (s.t, x.as_slice()))
+        .collect();
     let knee_max = joints
         .iter()
         .filter(|(_, ty)| *ty == JointType::Knee)
-        .flat_map(|&(j, _)| sol.iter().map(move |(_, x)| x[j].abs()))
+        .flat_map(|&(j, _)| states.iter().map(move |(_, x)| x[j].abs()))
         .fold(f64::NAN, f64::max);
-    let window: Vec<(f64, &[f64])> = sol
+    let window: Vec<(f64, &[f64])> = states
         .iter()
+        .copied()
         .filter(|(t, _)| *t >= opts.settle - 1e-12)
         .collect();
     let mut cell = Cell {
@@ -382,7 +369,8 @@ fn internal(ctx: &Ctx) -> Result<ChapterPart> {
          in that band. Concept 3 over k_leg ∈ {{{}}} N/m × ν ∈ {{{}}} Hz, concepts 1 and 2 at ν = \
          {COMPARE_F} Hz and at the cells where concept 3 stands. The report drops concept 3 for \
          “unexpected internal oscillations due to some poor design decisions” that it does not \
-         describe: our concept 3 geometry is our own (docs/models/hexapod.md#concept-3).",
+         describe: our concept 3 geometry is our own (docs/models/hexapod.md#concept-3).\
+         {INTEGRATOR_NOTE}",
         ks.iter()
             .map(|k| format!("{k}"))
             .collect::<Vec<_>>()

@@ -13,8 +13,8 @@ use hexapod_cpg::{LegConcept, Metrics, RunOptions, RunOutcome};
 
 use super::Experiment;
 use super::ch2_hexapod::{
-    ABOVE_2, DOC_ENERGY, DOC_GAIT, DOC_LEGS, Design, GEOMETRY_FIXED, TENDENCY, par_runs,
-    printed_precision, ratio, run_options,
+    ABOVE_2, DOC_ENERGY, DOC_GAIT, DOC_LEGS, Design, GEOMETRY_FIXED, INTEGRATOR_NOTE, TENDENCY,
+    par_runs, printed_precision, ratio, run_options,
 };
 use crate::harness::plot::{Plot, panel};
 use crate::harness::{
@@ -383,7 +383,7 @@ fn claims(
          Chosen values on the edge of their grid (the optimum may lie beyond it): {edges}. The \
          ascent is greedy: it finds a good design, not necessarily the best of the whole grid. \
          Every stage is a one-at-a-time sweep about the design reached so far: its velocity span \
-         is the measured sensitivity of the speed to that parameter.",
+         is the measured sensitivity of the speed to that parameter.{INTEGRATOR_NOTE}",
         ADMISSIBLE_HEIGHT_RMS * 1e3,
         ADMISSIBLE_PITCH_RMS,
         cache.len()
@@ -565,7 +565,9 @@ fn claims(
                 "measured at the two chosen gaits; the leg damping was varied (c_leg × 0.5, × \
                  1.5) at the nominal gait, where the cause of \
                  ch2.hexapod_fig_2_19_2_22.concept_2_more_energy_per_stance gives its effect, not \
-                 at the chosen gaits; {GEOMETRY_FIXED}"
+                 at the chosen gaits; {GEOMETRY_FIXED}; the comparison at concept 1's design is \
+                 a near tie that the integrator decides (it held with DOPRI5 at rtol 1e-5, which \
+                 also chose another concept-1 design: docs/models/hexapod.md#integrator-switch)"
             ),
         ))
         .note(listing),
