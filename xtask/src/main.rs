@@ -168,9 +168,6 @@ fn reproduce(args: Args) -> Result<()> {
     };
     let progress = RunProgress::new(std::io::stderr().is_terminal());
     let outcome = run::reproduce(&ctx, &experiments, &registry, &opts, &progress)?;
-    for line in &outcome.repairs {
-        eprintln!("{line}");
-    }
     if outcome.merged > 0 {
         let stale = &outcome.merged_stale;
         eprintln!(

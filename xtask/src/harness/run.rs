@@ -85,7 +85,7 @@ pub struct Outcome {
     pub uncacheable: Vec<String>,
     /// Whether the output directory was replaced (`false`: nothing changed, left untouched).
     pub written: bool,
-    /// Repairs of what an interrupted run had left.
+    /// Repairs of what an interrupted run had left (also printed to stderr when made).
     pub repairs: Vec<String>,
 }
 
@@ -142,6 +142,9 @@ pub fn reproduce(
     let out = opts.out.as_path();
     let _lock = io::OutputLock::acquire(out, opts.wait)?;
     let repairs = io::recover(out)?;
+    for line in &repairs {
+        eprintln!("{line}");
+    }
     let foreign = io::foreign_files(out)?;
     let mode = cache::mode(ctx.quick);
     let build = cache::build_id();
