@@ -493,6 +493,42 @@ impl BasinGrid {
     }
 }
 
+/// Principal-axis aspect ratio `√(σ_max/σ_min)` of the cells inside a basin on `grid`
+/// (`cells` in the order of [`basin_of_attraction`]), the deviations divided by `scale`: the
+/// eigenvalues `σ` of the covariance of the inside points. 1 for a disc, `a/b` for an ellipse
+/// with semi-axes `a ≥ b`; NaN with fewer than 3 inside cells or a length mismatch.
+pub fn basin_aspect_ratio(grid: &BasinGrid, cells: &[BasinCell], scale: [f64; 2]) -> f64 {
+    if cells.len() != grid.counts[0].saturating_mul(grid.counts[1]) {
+        return f64::NAN;
+    }
+    let mut pts = Vec::new();
+    for j in 0..grid.counts[1] {
+        for i in 0..grid.counts[0] {
+            if cells[j * grid.counts[0] + i].inside {
+                let d = grid.deviation(i, j);
+                pts.push((d[0] / scale[0], d[1] / scale[1]));
+            }
+        }
+    }
+    if pts.len() < 3 {
+        return f64::NAN;
+    }
+    let n = pts.len() as f64;
+    let (mx, my) = pts
+        .iter()
+        .fold((0.0, 0.0), |a, p| (a.0 + p.0 / n, a.1 + p.1 / n));
+    let (mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0);
+    for p in &pts {
+        sxx += (p.0 - mx).powi(2) / n;
+        syy += (p.1 - my).powi(2) / n;
+        sxy += (p.0 - mx) * (p.1 - my) / n;
+    }
+    let tr = sxx + syy;
+    let det = sxx * syy - sxy * sxy;
+    let disc = (tr * tr / 4.0 - det).max(0.0).sqrt();
+    ((tr / 2.0 + disc) / (tr / 2.0 - disc).max(1e-300)).sqrt()
+}
+
 /// A grid of at least 2 points per axis, at most [`MAX_BASIN_CELLS`] cells, finite increasing
 /// ranges and axes below `dim`.
 pub(crate) fn check_grid(grid: &BasinGrid, dim: usize) -> Result<()> {

@@ -18,8 +18,9 @@ mod walkers;
 pub use analysis::{
     BasinCell, BasinCriterion, BasinGrid, Bifurcation, BifurcationKind, Branch, BranchPoint,
     ContinuationOptions, ConvergenceRule, DiagramColumn, MAX_BASIN_CELLS, MAX_CONTINUATION_POINTS,
-    RadialBasin, RadialBasinOptions, ScanOptions, basin_cell, basin_of_attraction,
-    bifurcation_diagram, continue_branch, largest_disturbance, radial_basin, scan_and_bisect,
+    RadialBasin, RadialBasinOptions, ScanOptions, basin_aspect_ratio, basin_cell,
+    basin_of_attraction, bifurcation_diagram, continue_branch, largest_disturbance, radial_basin,
+    scan_and_bisect,
 };
 pub use engine::{
     SettleOptions, StepDown, StepDownScan, WalkReport, Walker, WalkerOutcome, basin_of_starts,
@@ -50,9 +51,9 @@ pub use passivity::{
 };
 pub use phs_core::ode::Direction;
 pub use poincare::{
-    FD_STEP, FixedPoint, FixedPointOptions, Iterated, JacobianMethod, MapOutcome, PeriodOptions,
-    Periodicity, PoincareMap, SectionChart, StrideMap, Walk, detect_period, find_fixed_point,
-    next_point, secant_jacobian, sorted_eigenvalues,
+    Differences, FD_STEP, FixedPoint, FixedPointOptions, Iterated, JacobianMethod, MapOutcome,
+    PeriodOptions, Periodicity, PoincareMap, SectionChart, StrideMap, Walk, detect_period,
+    difference_jacobian, find_fixed_point, next_point, period_of_points, sorted_eigenvalues,
 };
 pub use walkers::{
     CompassParams, CompassWalker, FALL, HEEL_STRIKE, SCUFF_FRACTION, SimplestWalker,

@@ -134,22 +134,36 @@ pub fn next_point<M: PoincareMap + ?Sized>(map: &M, z: &[f64]) -> Result<Vec<f64
 
 use next_point as image;
 
-/// Forward-difference (secant) Jacobian of the block `coords × coords` of `map` at `z`, the
-/// other coordinates frozen: column `j` is `(S(z + h_j e_{c_j}) − S(z))_coords / h_j` with
-/// `c_j = coords[j]`, `h_j = steps[j]` (one stride per column and one at `z`). First-order
-/// accurate, `O(h)`; what a reduced analysis on a few coordinates with finite perturbations
-/// measures (e.g. the report's `[θ, θ̇]` reading of Table 2.1).
+/// Difference schemes of [`difference_jacobian`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Differences {
+    /// `(S(z + h e) − S(z)) / h`: first order, one stride per column and one at `z` (the
+    /// secant a reading with finite perturbations measures).
+    Forward,
+    /// `(S(z + h e) − S(z − h e)) / 2h`: second order, two strides per column.
+    Central,
+}
+
+/// Difference Jacobian of the block `coords × coords` of `map` at `z` with the absolute steps
+/// `steps` (`h_j` for the coordinate `c_j = coords[j]`), the other coordinates frozen: column
+/// `j` is `(S(z + h_j e_{c_j}) − S(z))_coords / h_j` ([`Differences::Forward`]) or
+/// `(S(z + h_j e_{c_j}) − S(z − h_j e_{c_j}))_coords / 2h_j` ([`Differences::Central`]). The
+/// forward block is what a reduced analysis on a few coordinates with finite perturbations
+/// measures (e.g. the report's `[θ, θ̇]` reading of Table 2.1); [`PoincareMap::jacobian_fd`]
+/// is the full central Jacobian with relative steps.
 ///
 /// # Errors
 /// [`Error::DimensionMismatch`] for `z` without `map.dim()` entries or `steps` not as long as
 /// `coords`; [`Error::InvalidCount`] for a coordinate outside the section; [`Error::NonFinite`]
 /// for a step that is zero or not finite; [`Error::TrajectoryFailed`] if a stride fails;
 /// integrator errors.
-pub fn secant_jacobian<M: PoincareMap + ?Sized>(
+pub fn difference_jacobian<M: PoincareMap + ?Sized>(
     map: &M,
     z: &[f64],
     coords: &[usize],
     steps: &[f64],
+    scheme: Differences,
 ) -> Result<DMatrix<f64>> {
     crate::error::ensure_len("z (length)", z.len(), map.dim())?;
     crate::error::ensure_len("steps (length)", steps.len(), coords.len())?;
@@ -172,15 +186,26 @@ pub fn secant_jacobian<M: PoincareMap + ?Sized>(
         }
         ensure_finite("secant step", h)?;
     }
-    let base = image(map, z)?;
+    let base = match scheme {
+        Differences::Forward => image(map, z)?,
+        Differences::Central => Vec::new(),
+    };
     let n = coords.len();
     let mut jac = DMatrix::zeros(n, n);
+    let mut zp = z.to_vec();
     for (j, (&c, &h)) in coords.iter().zip(steps).enumerate() {
-        let mut zp = z.to_vec();
-        zp[c] += h;
+        zp[c] = z[c] + h;
         let out = image(map, &zp)?;
+        let (back, w) = match scheme {
+            Differences::Forward => (base.clone(), h),
+            Differences::Central => {
+                zp[c] = z[c] - h;
+                (image(map, &zp)?, 2.0 * h)
+            }
+        };
+        zp[c] = z[c];
         for (r, &cr) in coords.iter().enumerate() {
-            jac[(r, j)] = (out[cr] - base[cr]) / h;
+            jac[(r, j)] = (out[cr] - back[cr]) / w;
         }
     }
     Ok(jac)
@@ -716,11 +741,25 @@ pub fn detect_period<M: PoincareMap + ?Sized>(
             MapOutcome::Failed { mode } => return Ok(Periodicity::Failed { steps: k, mode }),
         }
     }
-    for p in 1..=max_period.min(pts.len().saturating_sub(1)) {
-        if (0..pts.len() - p).all(|k| inf_norm_diff(&pts[k], &pts[k + p]) <= tol) {
+    match period_of_points(&pts, max_period, tol) {
+        Some(p) => {
             let points = pts[pts.len() - p..].to_vec();
-            return Ok(Periodicity::Period { p, points });
+            Ok(Periodicity::Period { p, points })
         }
+        None => Ok(Periodicity::Aperiodic { points: pts }),
     }
-    Ok(Periodicity::Aperiodic { points: pts })
+}
+
+/// The smallest period `p ≤ max_period` of a recorded sequence of section points:
+/// `‖z_k − z_{k+p}‖∞ ≤ tol` for every pair the record holds (`None` if no period up to
+/// `max_period` fits, or fewer than two points). A NaN coordinate never matches.
+///
+/// ```
+/// let pts = vec![vec![0.0], vec![1.0], vec![0.0], vec![1.0]];
+/// assert_eq!(gait_limit_cycle::period_of_points(&pts, 4, 1e-9), Some(2));
+/// assert_eq!(gait_limit_cycle::period_of_points(&pts, 1, 1e-9), None);
+/// ```
+pub fn period_of_points(points: &[Vec<f64>], max_period: usize, tol: f64) -> Option<usize> {
+    (1..=max_period.min(points.len().saturating_sub(1)))
+        .find(|&p| (0..points.len() - p).all(|k| inf_norm_diff(&points[k], &points[k + p]) <= tol))
 }

@@ -7,10 +7,10 @@ use gait_limit_cycle::compliant::{
     CompliantMap, CompliantOptions, CompliantOutcome, CompliantParams, CompliantWalker,
 };
 use gait_limit_cycle::{
-    BasinCriterion, BasinGrid, ConvergenceRule, Error, FixedPointOptions, MapOutcome, PoincareMap,
-    ScanOptions, SettleOptions, SimplestWalker, StrideMap, StrideOptions, Walker, WalkerOutcome,
-    basin_of_attraction, basin_of_starts, bisect_transition, find_fixed_point, settle,
-    step_down_robustness, step_down_scan, trial, walk,
+    BasinCriterion, BasinGrid, ConvergenceRule, Differences, Error, FixedPointOptions, MapOutcome,
+    PoincareMap, ScanOptions, SettleOptions, SimplestWalker, StrideMap, StrideOptions, Walker,
+    WalkerOutcome, basin_of_attraction, basin_of_starts, bisect_transition, difference_jacobian,
+    find_fixed_point, settle, step_down_robustness, step_down_scan, trial, walk,
 };
 use phs_core::ode::Method;
 
@@ -241,23 +241,56 @@ impl PoincareMap for Affine {
     }
 }
 
-/// The secant Jacobian of an affine map is its matrix block, for any step (forward
-/// differences are exact on affine maps up to rounding, 1e-12 for steps ≥ 1e-3); bad
+/// The difference Jacobians of an affine map are its matrix block, for any step (differences
+/// are exact on affine maps up to rounding, 1e-12 for steps ≥ 1e-3); bad
 /// coordinates and steps are typed errors.
 #[test]
-fn secant_jacobian_of_an_affine_map_is_its_block() {
+fn difference_jacobians_of_an_affine_map_are_its_block() {
     let z = [0.3, -0.2, 0.9];
     for h in [1e-3, 0.5] {
-        let j = gait_limit_cycle::secant_jacobian(&Affine, &z, &[2, 0], &[h, -h]).unwrap();
-        let want = [[0.4, 0.2], [0.125, 0.5]];
-        for r in 0..2 {
-            for c in 0..2 {
-                assert!((j[(r, c)] - want[r][c]).abs() < 1e-12, "{j}");
+        for scheme in [Differences::Forward, Differences::Central] {
+            let j = difference_jacobian(&Affine, &z, &[2, 0], &[h, -h], scheme).unwrap();
+            let want = [[0.4, 0.2], [0.125, 0.5]];
+            for r in 0..2 {
+                for c in 0..2 {
+                    assert!((j[(r, c)] - want[r][c]).abs() < 1e-12, "{j}");
+                }
             }
         }
     }
-    assert!(gait_limit_cycle::secant_jacobian(&Affine, &z, &[3], &[1e-3]).is_err());
-    assert!(gait_limit_cycle::secant_jacobian(&Affine, &z, &[0], &[0.0]).is_err());
-    assert!(gait_limit_cycle::secant_jacobian(&Affine, &z, &[0, 1], &[1e-3]).is_err());
-    assert!(gait_limit_cycle::secant_jacobian(&Affine, &z[..2], &[0], &[1e-3]).is_err());
+    assert!(difference_jacobian(&Affine, &z, &[3], &[1e-3], Differences::Forward).is_err());
+    assert!(difference_jacobian(&Affine, &z, &[0], &[0.0], Differences::Forward).is_err());
+    assert!(difference_jacobian(&Affine, &z, &[0, 1], &[1e-3], Differences::Forward).is_err());
+    assert!(difference_jacobian(&Affine, &z[..2], &[0], &[1e-3], Differences::Forward).is_err());
+}
+
+/// The aspect ratio of the grid cells inside an ellipse with semi-axes 2 and 1 is 2 (to the
+/// grid's resolution: 101 × 101 points, 1 %); a disc's is 1; scaling an axis rescales it.
+#[test]
+fn basin_aspect_ratio_of_an_ellipse() {
+    let grid = BasinGrid {
+        axes: [0, 1],
+        ranges: [[-3.0, 3.0], [-3.0, 3.0]],
+        counts: [101, 101],
+    };
+    let cells = |a: f64, b: f64| -> Vec<gait_limit_cycle::BasinCell> {
+        (0..101 * 101)
+            .map(|k| {
+                let d = grid.deviation(k % 101, k / 101);
+                gait_limit_cycle::BasinCell {
+                    inside: (d[0] / a).powi(2) + (d[1] / b).powi(2) <= 1.0,
+                    steps: 1,
+                    failure: None,
+                }
+            })
+            .collect()
+    };
+    let e = cells(2.0, 1.0);
+    let r = gait_limit_cycle::basin_aspect_ratio(&grid, &e, [1.0, 1.0]);
+    assert!((r - 2.0).abs() < 0.02, "{r}");
+    let r = gait_limit_cycle::basin_aspect_ratio(&grid, &e, [2.0, 1.0]);
+    assert!((r - 1.0).abs() < 0.01, "{r}");
+    let r = gait_limit_cycle::basin_aspect_ratio(&grid, &cells(1.5, 1.5), [1.0, 1.0]);
+    assert!((r - 1.0).abs() < 0.01, "{r}");
+    assert!(gait_limit_cycle::basin_aspect_ratio(&grid, &e[..10], [1.0, 1.0]).is_nan());
 }

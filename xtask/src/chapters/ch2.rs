@@ -1189,16 +1189,7 @@ const PERIOD_TOL: f64 = 1e-6;
 
 /// Smallest p ≤ 16 with ‖z_k − z_{k+p}‖∞ ≤ tol for all recorded k, 0 if none.
 fn period_of(points: &[Vec<f64>], tol: f64) -> usize {
-    (1..=16.min(points.len().saturating_sub(1)))
-        .find(|&p| {
-            (0..points.len() - p).all(|k| {
-                points[k]
-                    .iter()
-                    .zip(&points[k + p])
-                    .all(|(a, b)| (a - b).abs() <= tol)
-            })
-        })
-        .unwrap_or(0)
+    glc::period_of_points(points, 16, tol).unwrap_or(0)
 }
 
 fn compass_branch(id: &'static str, g_end: f64) -> Result<glc::Branch> {
@@ -1285,33 +1276,13 @@ fn perturbation_jacobian<M: PoincareMap>(
     h: f64,
     central: bool,
 ) -> glc::Result<nalgebra::DMatrix<f64>> {
-    let image = |z: &[f64]| -> glc::Result<Vec<f64>> {
-        match map.apply(z, false)? {
-            glc::MapOutcome::Step { z, .. } => Ok(z),
-            glc::MapOutcome::Failed { mode } => {
-                Err(glc::Error::TrajectoryFailed { mode, t: f64::NAN })
-            }
-        }
+    let scheme = if central {
+        glc::Differences::Central
+    } else {
+        glc::Differences::Forward
     };
-    let r = map.dim();
-    let base = if central { Vec::new() } else { image(z)? };
-    let mut jac = nalgebra::DMatrix::zeros(r, r);
-    let mut zp = z.to_vec();
-    for j in 0..r {
-        zp[j] = z[j] + h;
-        let a = image(&zp)?;
-        let (b, w) = if central {
-            zp[j] = z[j] - h;
-            (image(&zp)?, 2.0 * h)
-        } else {
-            (base.clone(), h)
-        };
-        zp[j] = z[j];
-        for i in 0..r {
-            jac[(i, j)] = (a[i] - b[i]) / w;
-        }
-    }
-    Ok(jac)
+    let all: Vec<usize> = (0..map.dim()).collect();
+    glc::difference_jacobian(map, z, &all, &vec![h; all.len()], scheme)
 }
 
 /// The 2 × 2 block on [θ, θ̇] of a Jacobian of the 3-D rigid section (φ̇ frozen at its
@@ -2251,32 +2222,7 @@ fn basin<M: PoincareMap>(
 
 /// Principal-axis aspect ratio of the inside cells (deviations divided by `scale`).
 fn aspect(b: &BasinResult, scale: [f64; 2]) -> f64 {
-    let mut pts = Vec::new();
-    for j in 0..b.grid.counts[1] {
-        for i in 0..b.grid.counts[0] {
-            if b.cells[j * b.grid.counts[0] + i].inside {
-                let d = b.grid.deviation(i, j);
-                pts.push((d[0] / scale[0], d[1] / scale[1]));
-            }
-        }
-    }
-    if pts.len() < 3 {
-        return f64::NAN;
-    }
-    let n = pts.len() as f64;
-    let (mx, my) = pts
-        .iter()
-        .fold((0.0, 0.0), |a, p| (a.0 + p.0 / n, a.1 + p.1 / n));
-    let (mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0);
-    for p in &pts {
-        sxx += (p.0 - mx).powi(2) / n;
-        syy += (p.1 - my).powi(2) / n;
-        sxy += (p.0 - mx) * (p.1 - my) / n;
-    }
-    let tr = sxx + syy;
-    let det = sxx * syy - sxy * sxy;
-    let disc = (tr * tr / 4.0 - det).max(0.0).sqrt();
-    ((tr / 2.0 + disc) / (tr / 2.0 - disc).max(1e-300)).sqrt()
+    glc::basin_aspect_ratio(&b.grid, &b.cells, scale)
 }
 
 fn basin_figure(title: &str, b: &BasinResult, xl: &str, yl: &str) -> String {

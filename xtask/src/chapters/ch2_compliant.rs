@@ -186,7 +186,13 @@ fn secant_eigs(
     opts: &CompliantOptions,
 ) -> glc::Result<[f64; 4]> {
     let map = CompliantMap::full(w, opts.clone());
-    let j = glc::secant_jacobian(&map, z, &[0, 1], &[h * 0.4, h * 0.8])?;
+    let j = glc::difference_jacobian(
+        &map,
+        z,
+        &[0, 1],
+        &[h * 0.4, h * 0.8],
+        glc::Differences::Forward,
+    )?;
     Ok(eig_pair(&j))
 }
 
