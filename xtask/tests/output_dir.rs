@@ -302,3 +302,38 @@ fn cached_results_give_the_files_of_a_fresh_run_and_an_idle_run_writes_nothing()
     assert_eq!(std::fs::read(foreign.join("notes.txt")).unwrap(), b"mine");
     let _ = std::fs::remove_dir_all(&base);
 }
+
+#[test]
+fn a_failed_experiment_keeps_the_report_and_caches_what_was_computed() {
+    let base = base("failed");
+    let out = base.join("out");
+    run_ok(&out, &[A], &[]);
+    let report = std::fs::read(out.join("claims.json")).unwrap();
+    // chapter 1 fails (its data directory does not exist); B is computed
+    let missing = base.join("no-such-data");
+    let o = xtask(&out, &["ch1.sec_1_1_gait_events", B], &[])
+        .env("VIA_GAIT_DATA", &missing)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("no-such-data"), "{err}");
+    assert!(err.contains("kept the results of 1 computed"), "{err}");
+    assert_eq!(std::fs::read(out.join("claims.json")).unwrap(), report);
+    assert!(out.join(".cache/quick").join(format!("{B}.json")).is_file());
+    assert!(siblings(&out).is_empty());
+    // the next run takes B from the cache
+    let o = run_ok(&out, &[B], &[]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("1 experiment(s) taken from the cache"));
+    // the same from nothing: the directory then holds the cache only, and stays usable
+    let first = base.join("first");
+    let o = xtask(&first, &["ch1.sec_1_1_gait_events", B], &[])
+        .env("VIA_GAIT_DATA", &missing)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(!first.join("claims.json").exists());
+    let o = run_ok(&first, &[B], &[]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("1 experiment(s) taken from the cache"));
+    let _ = std::fs::remove_dir_all(&base);
+}

@@ -275,8 +275,8 @@ pub fn is_output_name(name: &str) -> bool {
 }
 
 /// The files of an existing output directory that a run does not write (e.g. a screenshot
-/// saved into it), which the new set keeps. `out` must be missing, empty, or hold a
-/// `claims.json` (the output of an earlier run), and no directory of its own.
+/// saved into it), which the new set keeps. `out` must be missing, hold only what runs write,
+/// or hold a `claims.json` (the output of an earlier run), and no directory of its own.
 ///
 /// # Errors
 /// [`HarnessError::Usage`] if `out` is not an output directory (a run replaces it as a whole
@@ -307,7 +307,7 @@ pub fn foreign_files(out: &Path) -> Result<Vec<String>> {
             out.display()
         )))
     };
-    if !names.is_empty() && !out.join("claims.json").is_file() {
+    if !out.join("claims.json").is_file() && names.iter().any(|(n, _)| !is_output_name(n)) {
         return refuse("the directory is not empty and holds no claims.json");
     }
     let mut foreign = Vec::new();

@@ -36,7 +36,16 @@ pub fn run_reporting(
     experiments: &[Experiment],
     done: &(dyn Fn(&ExperimentOutput) + Sync),
 ) -> Result<Vec<ExperimentOutput>> {
-    let results: Vec<Result<ExperimentOutput>> = experiments
+    run_each(ctx, experiments, done).into_iter().collect()
+}
+
+/// Every experiment's result, in the order of `experiments` (as [`run_reporting`]).
+fn run_each(
+    ctx: &Ctx,
+    experiments: &[Experiment],
+    done: &(dyn Fn(&ExperimentOutput) + Sync),
+) -> Vec<Result<ExperimentOutput>> {
+    experiments
         .par_iter()
         .map(|e| {
             let t0 = std::time::Instant::now();
@@ -51,8 +60,7 @@ pub fn run_reporting(
             done(&o);
             Ok(o)
         })
-        .collect();
-    results.into_iter().collect()
+        .collect()
 }
 
 /// How a run of [`reproduce`] uses the output directory.
@@ -125,13 +133,56 @@ fn same_contents(out: &Path, rel: &Path, contents: &[u8]) -> bool {
     std::fs::read(out.join(rel)).is_ok_and(|b| b == contents)
 }
 
+/// After a failed experiment: the results that were computed go into the cache of `out`, in a
+/// new set that otherwise holds the current files unchanged (the report stays as it was), so
+/// that the next run does not compute them again.
+fn keep_computed(
+    out: &Path,
+    todo: &[Experiment],
+    results: &[Result<ExperimentOutput>],
+    key: &dyn Fn(&Experiment) -> Option<Key>,
+    mode: &str,
+) -> Result<()> {
+    let entries: Vec<(PathBuf, String)> = todo
+        .iter()
+        .zip(results)
+        .filter_map(|(e, r)| {
+            let o = r.as_ref().ok()?;
+            let text = cache::encode(&key(e)?, &o.part)?;
+            let rel = cache::entry_path(mode, e.id);
+            (!same_contents(out, &rel, text.as_bytes())).then_some((rel, text))
+        })
+        .collect();
+    if entries.is_empty() {
+        return Ok(());
+    }
+    let mut tx = io::Transaction::begin(out)?;
+    for rel in list_files(out, &[]) {
+        if !entries.iter().any(|(r, _)| *r == rel) {
+            tx.keep(&rel)?;
+        }
+    }
+    for (rel, text) in &entries {
+        tx.write(rel, text.as_bytes())?;
+    }
+    tx.commit()?;
+    eprintln!(
+        "kept the results of {} computed experiment(s) in the cache of {} (the report is \
+         unchanged); the next run computes only the others",
+        entries.len(),
+        out.display()
+    );
+    Ok(())
+}
+
 /// Run `selected` (of `registry`) into `opts.out`, using and updating the cache; see the
 /// module documentation. `progress` hears of every computed experiment.
 ///
 /// # Errors
 /// [`HarnessError::Locked`] if another run writes into the directory (and not `opts.wait`),
 /// [`HarnessError::Usage`] if `opts.out` is not an output directory, the first failing
-/// experiment's error (nothing is written then), [`HarnessError::Io`] on file-system errors.
+/// experiment's error (the report is then unchanged; the results computed are added to the
+/// cache), [`HarnessError::Io`] on file-system errors.
 pub fn reproduce(
     ctx: &Ctx,
     selected: &[Experiment],
@@ -183,10 +234,18 @@ pub fn reproduce(
     progress.start(todo.len(), selected.len() - todo.len());
     let computed = std::thread::scope(|s| {
         s.spawn(|| progress.tick());
-        let r = run_reporting(ctx, &todo, &|o| progress.finished(&o.id, o.wall_seconds));
+        let r = run_each(ctx, &todo, &|o| progress.finished(&o.id, o.wall_seconds));
         progress.finish();
         r
-    })?;
+    });
+    if computed.iter().any(Result::is_err) {
+        keep_computed(out, &todo, &computed, &key, mode)?;
+        return Err(computed
+            .into_iter()
+            .find_map(Result::err)
+            .unwrap_or_else(|| HarnessError::experiment("run", "an experiment failed")));
+    }
+    let computed: Vec<ExperimentOutput> = computed.into_iter().flatten().collect();
     // the report: registry order, selected results and (for a partial run) cached others
     let mut outcome = Outcome {
         outputs: Vec::new(),
