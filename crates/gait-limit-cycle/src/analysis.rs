@@ -190,7 +190,7 @@ where
         return Err(Error::OutOfRange {
             name: "min_step",
             value: opts.min_step,
-            min: 0.0,
+            min: 0.0_f64.next_up(),
             max: opts.step,
         });
     }

@@ -24,17 +24,27 @@ pub enum Error {
         /// Offending value.
         value: f64,
     },
-    /// A parameter lies outside its admissible open interval.
-    #[error("parameter `{name}` = {value} outside ({min}, {max})")]
+    /// A parameter lies outside its admissible closed interval `[min, max]` (a condition with
+    /// an open bound, such as a slope in (−π/2, π/2), reports the nearest representable
+    /// number inside it, `f64::next_up` / `next_down` of the bound).
+    #[error("`{name}` = {value} is outside [{min}, {max}]")]
     OutOfRange {
         /// Parameter name.
         name: &'static str,
         /// Offending value.
         value: f64,
-        /// Lower bound (exclusive).
+        /// Smallest admissible value.
         min: f64,
-        /// Upper bound (exclusive).
+        /// Largest admissible value.
         max: f64,
+    },
+    /// A parameter that must be ≥ 0 is negative (a NaN or ±∞ is [`Error::NonFinite`]).
+    #[error("parameter `{name}` must be ≥ 0, got {value}")]
+    Negative {
+        /// Parameter name.
+        name: &'static str,
+        /// Offending value.
+        value: f64,
     },
     /// An integrator error of `phs-core` (step-size underflow, step budget, non-finite state,
     /// invalid tolerances).
@@ -170,7 +180,8 @@ pub(crate) fn ensure_finite(name: &'static str, value: f64) -> Result<f64> {
     }
 }
 
-/// Checks `min < value < max` (and finiteness).
+/// Checks `min < value < max` (and finiteness); the error reports the closed interval
+/// `[next_up(min), next_down(max)]` of the admissible values.
 pub(crate) fn ensure_in_open(name: &'static str, value: f64, min: f64, max: f64) -> Result<f64> {
     ensure_finite(name, value)?;
     if value > min && value < max {
@@ -179,8 +190,8 @@ pub(crate) fn ensure_in_open(name: &'static str, value: f64, min: f64, max: f64)
         Err(Error::OutOfRange {
             name,
             value,
-            min,
-            max,
+            min: min.next_up(),
+            max: max.next_down(),
         })
     }
 }

@@ -79,7 +79,7 @@ impl LienardDomain {
             return Err(Error::OutOfRange {
                 name: "x_max",
                 value: x_max,
-                min: 0.0,
+                min: 0.0_f64.next_up(),
                 max: MAX_LIENARD_X,
             });
         }

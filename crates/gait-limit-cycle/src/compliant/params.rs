@@ -29,12 +29,13 @@ impl HuntCrossley {
     /// Checked contact law.
     ///
     /// # Errors
-    /// [`Error::NonPositive`] unless `K > 0`, `n > 0`; `λ` must be finite and ≥ 0.
+    /// [`Error::NonPositive`] unless `K > 0`, `n > 0`; [`Error::Negative`] for `λ < 0`
+    /// ([`Error::NonFinite`] for a non-finite value).
     pub fn new(stiffness: f64, damping: f64, exponent: f64) -> Result<Self> {
         ensure_positive("contact stiffness", stiffness)?;
         ensure_finite("contact damping", damping)?;
         if damping < 0.0 {
-            return Err(Error::NonPositive {
+            return Err(Error::Negative {
                 name: "contact damping",
                 value: damping,
             });
@@ -318,13 +319,13 @@ impl CompliantParams {
     /// `D = 2 ζ_st √((M+m) k)`.
     ///
     /// # Errors
-    /// [`Error::NonPositive`] unless `k_scaled > 0` and `zeta_st ≥ 0` (finite);
+    /// [`Error::NonPositive`] unless `k_scaled > 0`; [`Error::Negative`] for `zeta_st < 0`;
     /// [`Error::NonFinite`] if the leg stiffness or damping overflows.
     pub fn with_compliant_legs(mut self, k_scaled: f64, zeta_st: f64) -> Result<Self> {
         ensure_positive("k_scaled", k_scaled)?;
         ensure_finite("zeta_st", zeta_st)?;
         if zeta_st < 0.0 {
-            return Err(Error::NonPositive {
+            return Err(Error::Negative {
                 name: "zeta_st",
                 value: zeta_st,
             });
