@@ -1055,7 +1055,10 @@ mod transform_tests {
                 UnitQuaternion::from_euler_angles(0.3, -1.1, 2.0),
             ),
             // no rotation: the shortcut without E
-            Isometry3::from_parts(Translation3::new(-0.3, 0.2, 0.05), UnitQuaternion::identity()),
+            Isometry3::from_parts(
+                Translation3::new(-0.3, 0.2, 0.05),
+                UnitQuaternion::identity(),
+            ),
             Isometry3::from_parts(
                 Translation3::new(0.0, 0.0, 0.0),
                 UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.7),
