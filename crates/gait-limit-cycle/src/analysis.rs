@@ -808,11 +808,8 @@ impl RadialBasin {
 /// # Errors
 /// [`Error::InvalidCount`] for fewer than 3 directions or an axis outside the section (or
 /// both axes equal); [`Error::NonPositive`] for a scale, `s_max` or `tol` that is not finite
-/// and > 0; [`Error::OutOfRange`] for a bad `convergence_tol`; integrator errors.
-///
-/// # Panics
-/// If `center.len() != map.dim()` (programmer error).
-#[track_caller]
+/// and > 0; [`Error::OutOfRange`] for a bad `convergence_tol`; [`Error::DimensionMismatch`]
+/// if `center.len() != map.dim()`; integrator errors.
 pub fn radial_basin<M: PoincareMap + ?Sized>(
     map: &M,
     center: &[f64],
@@ -822,7 +819,7 @@ pub fn radial_basin<M: PoincareMap + ?Sized>(
     criterion: &BasinCriterion,
 ) -> Result<RadialBasin> {
     let dim = map.dim();
-    assert_eq!(center.len(), dim, "center has wrong dimension");
+    crate::error::ensure_len("center (length)", center.len(), dim)?;
     let n = options.directions;
     if n < 3 {
         return Err(Error::InvalidCount {

@@ -240,7 +240,7 @@ fn stride_map_jacobian_by_sensitivities_matches_finite_differences() {
     };
     let jf = central_differences(&full, &z, &steps);
     compare_with_fd(&js, &jf, &steps);
-    let reduced = CompliantMap::reduced(&w, o, z.clone());
+    let reduced = CompliantMap::reduced(&w, o, z.clone()).unwrap();
     let MapOutcome::Step {
         jacobian: Some(jr), ..
     } = reduced.apply(&z[..2], true).unwrap()

@@ -309,7 +309,7 @@ fn compliant_walker_modes() {
     );
     assert_mode_is_invariant(&CompliantMap::full(&w, o.clone()), &c.fixed_point.z, modes);
     // the reduced map names θ and θ̇ only
-    let reduced = CompliantMap::reduced(&w, o, c.fixed_point.z.clone());
+    let reduced = CompliantMap::reduced(&w, o, c.fixed_point.z.clone()).unwrap();
     let labels: Vec<String> = reduced.coordinates().into_iter().map(|c| c.name).collect();
     assert_eq!(labels, ["θ", "θ̇"]);
 }

@@ -159,6 +159,15 @@ fn bad_radial_inputs_are_typed_errors() {
         radial_basin(&map, &c, [0, 1], one, &opts(2), &CRIT),
         Err(Error::InvalidCount { .. })
     ));
+    // a centre of the wrong length is a typed error (it was an assertion)
+    assert!(matches!(
+        radial_basin(&map, &c[..2], [0, 1], one, &opts(8), &CRIT),
+        Err(Error::DimensionMismatch {
+            expected: 3,
+            got: 2,
+            ..
+        })
+    ));
     for axes in [[0, 0], [0, 3], [5, 1]] {
         assert!(matches!(
             radial_basin(&map, &c, axes, one, &opts(8), &CRIT),

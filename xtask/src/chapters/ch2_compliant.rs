@@ -3607,7 +3607,7 @@ fn table_2_1_hypotheses(ctx: &Ctx) -> Result<ChapterPart> {
             let (w, c) = cycle_of(report_walker(g)?, 10)?;
             let zf = &c.fixed_point.z;
             let reduced = |base: Vec<f64>| -> glc::Result<Option<[f64; 4]>> {
-                let m = CompliantMap::reduced(&w, fp_opts(), base);
+                let m = CompliantMap::reduced(&w, fp_opts(), base)?;
                 fixed_point_eigs(&m, &zf[..2])
             };
             let rest = seed_from_rigid(&w, &zf[..3]);

@@ -176,16 +176,19 @@ impl<'a> CompliantMap<'a> {
     /// The reduced map on `[θ, θ̇]`, the other section coordinates fixed at `base` (usually
     /// the full map's fixed point).
     ///
-    /// # Panics
-    /// If `base` has the wrong length.
-    #[track_caller]
-    pub fn reduced(walker: &'a CompliantWalker, opts: CompliantOptions, base: Vec<f64>) -> Self {
-        assert_eq!(base.len(), SectionCoords { walker }.dim(), "base length");
-        Self {
+    /// # Errors
+    /// [`crate::Error::DimensionMismatch`] if `base` is not a full section point.
+    pub fn reduced(
+        walker: &'a CompliantWalker,
+        opts: CompliantOptions,
+        base: Vec<f64>,
+    ) -> Result<Self> {
+        crate::error::ensure_len("base (length)", base.len(), SectionCoords { walker }.dim())?;
+        Ok(Self {
             walker,
             opts,
             base: Some(base),
-        }
+        })
     }
 
     /// The section chart.
