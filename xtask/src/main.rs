@@ -26,7 +26,7 @@ const USAGE: &str = "usage:
       Results are cached per experiment in DIR/.cache/ (keyed by mode, build and input data):
       a run computes only what is missing or stale, and a run of some experiments merges them
       into the report with the cached results of all others; when nothing changed, DIR is left
-      untouched. On 2 cores a full run takes 6 to 9 minutes (idle to busy with other builds),
+      untouched. On 2 cores a full run takes 3 to 9 minutes (idle to busy with other builds),
       a run with nothing to compute half a second.
       --quick: reduced grids (what `cargo test` runs): 28 s on 2 cores busy with other builds
       (17 s of CPU time).
