@@ -16,7 +16,7 @@
 //! inside, and a human-like gait rolls over the heel and toe edges (ZMP on the edge) without
 //! falling.
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Point3, Vector3};
 
 use crate::error::{Error, Result, check_f64, check_overflow, check_overflow_vec, check_vec};
 use crate::spatial::Wrench;
@@ -537,4 +537,109 @@ fn convex_hull(mut pts: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
         lower.pop();
     }
     lower
+}
+
+/// Largest number of sole corners of [`sole_accelerations`]: 32 (the active sets of at most
+/// three corners grow as n³; 32 corners are 5 489 sets).
+pub const MAX_SOLE_CORNERS: usize = 32;
+
+/// Accelerations of a rigid flat foot at rest on the ground plane z = 0 of its sole, touching
+/// it at `corners` (x, y in the sole frame, m), under the generalised load `load` =
+/// (f_z (N), τ_x, τ_y (N·m)) about the sole origin, with the generalised inertia `inertia`
+/// of (z, φ_x, φ_y) (kg, kg·m, kg·m²; symmetric positive definite): the solution
+/// `a = (z̈, φ̈_x, φ̈_y)` of the frictionless unilateral contact problem
+///
+/// ```text
+/// M a = q + Jᵀ λ,   λ ≥ 0,   J a ≥ 0,   λᵀ J a = 0,   row i of J = (1, y_i, −x_i)
+/// ```
+///
+/// found by enumerating the active sets of at most three corners (three independent contacts
+/// fix a rigid sole; horizontal sliding is excluded: friction holds the foot), smallest first
+/// in the order of their corner bitmask; the first set whose forces push (λ ≥ −tol) and whose
+/// inactive corners do not penetrate (J a ≥ −tol), `tol = 1e-9 (1 + |q|)`, gives `a`. With `M`
+/// positive definite the accelerations are unique (the problem is a strictly convex QP), so
+/// the choice among consistent sets only moves `a` by round-off. `None` if no set is
+/// consistent (an indefinite `M`). The foot starts to rotate iff `φ̈ ≠ 0` (report §6.2: the
+/// ZMP strictly inside the support polygon means it does not).
+///
+/// # Errors
+/// [`Error::NonFinite`] for a non-finite corner, inertia entry or load;
+/// [`Error::TooLarge`] for more than [`MAX_SOLE_CORNERS`] corners.
+///
+/// # Examples
+/// ```
+/// use nalgebra::{Matrix3, Vector3};
+/// // a 1 kg point mass on a square sole, pushed down at the centre: the foot stays
+/// let corners = [(-0.1, -0.1), (0.1, -0.1), (0.1, 0.1), (-0.1, 0.1)];
+/// let m = Matrix3::from_diagonal(&Vector3::new(1.0, 1e-2, 1e-2));
+/// let a = screw_zmp::sole_accelerations(&corners, &m, &Vector3::new(-9.8, 0.0, 0.0))?.unwrap();
+/// assert!(a.norm() < 1e-9);
+/// // pushed down beyond the front edge (x = 0.15): it tips about that edge
+/// let q = Vector3::new(-9.8, 0.0, -9.8 * -0.15);
+/// let a = screw_zmp::sole_accelerations(&corners, &m, &q)?.unwrap();
+/// assert!(a.z.abs() > 1e-3);
+/// # Ok::<(), screw_zmp::Error>(())
+/// ```
+pub fn sole_accelerations(
+    corners: &[(f64, f64)],
+    inertia: &Matrix3<f64>,
+    load: &Vector3<f64>,
+) -> Result<Option<Vector3<f64>>> {
+    if corners.len() > MAX_SOLE_CORNERS {
+        return Err(Error::TooLarge {
+            name: "sole corners",
+            requested: corners.len(),
+            max: MAX_SOLE_CORNERS,
+        });
+    }
+    for &(x, y) in corners {
+        check_f64("sole corner", x)?;
+        check_f64("sole corner", y)?;
+    }
+    for &v in inertia.iter() {
+        check_f64("sole inertia", v)?;
+    }
+    check_vec("sole load", load)?;
+    let rows: Vec<Vector3<f64>> = corners
+        .iter()
+        .map(|&(x, y)| Vector3::new(1.0, y, -x))
+        .collect();
+    let tol = 1e-9 * (1.0 + load.norm());
+    let n = rows.len();
+    // sets of at most three corners in increasing bitmask order: compare the largest index
+    // first, then the next (an absent element ranks below every index)
+    let mut sets: Vec<Vec<usize>> = vec![vec![]];
+    for k in 0..n {
+        sets.push(vec![k]);
+        for j in 0..k {
+            sets.push(vec![j, k]);
+            for i in 0..j {
+                sets.push(vec![i, j, k]);
+            }
+        }
+    }
+    let key = |s: &Vec<usize>| {
+        let mut d: Vec<i64> = s.iter().rev().map(|&v| v as i64).collect();
+        d.resize(3, -1);
+        d
+    };
+    sets.sort_by_key(key);
+    Ok(sets.iter().find_map(|active| {
+        let k = active.len();
+        let mut kkt = DMatrix::zeros(3 + k, 3 + k);
+        let mut rhs = DVector::zeros(3 + k);
+        kkt.view_mut((0, 0), (3, 3)).copy_from(inertia);
+        rhs.rows_mut(0, 3).copy_from(load);
+        for (c, &i) in active.iter().enumerate() {
+            for r in 0..3 {
+                kkt[(r, 3 + c)] = -rows[i][r];
+                kkt[(3 + c, r)] = rows[i][r];
+            }
+        }
+        let sol = kkt.lu().solve(&rhs)?;
+        let a = Vector3::new(sol[0], sol[1], sol[2]);
+        let pushes = (0..k).all(|c| sol[3 + c] >= -tol);
+        let stays = (0..n).all(|i| active.contains(&i) || rows[i].dot(&a) >= -tol);
+        (pushes && stays && sol.iter().all(|v| v.is_finite())).then_some(a)
+    }))
 }

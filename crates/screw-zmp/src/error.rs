@@ -102,6 +102,16 @@ pub enum Error {
         /// Name of the empty list.
         name: &'static str,
     },
+    /// A size above a cap (the work grows with it).
+    #[error("`{name}` = {requested} is above the cap {max}")]
+    TooLarge {
+        /// What is counted.
+        name: &'static str,
+        /// The size given.
+        requested: usize,
+        /// The largest admissible size.
+        max: usize,
+    },
 }
 
 /// `Result` with the crate's [`Error`].

@@ -15,7 +15,10 @@ mod zmp;
 #[cfg(feature = "proptest")]
 extern crate self as screw_zmp;
 
-pub use contacts::{PointContact, PolygonLocation, SupportPolygon, center_of_pressure, net_wrench};
+pub use contacts::{
+    MAX_SOLE_CORNERS, PointContact, PolygonLocation, SupportPolygon, center_of_pressure,
+    net_wrench, sole_accelerations,
+};
 pub use decompose::{
     Condition, ForcePlusMoment, GEOMETRIC_TOLERANCE, LeastSquares, Theorem, TwoComponents,
     dec1_force_into_forces, dec2_moment_into_moments, dec3_force_into_force_and_moment,

@@ -15,7 +15,7 @@
 //!
 //! Modelling choices: `docs/models/zmp.md`; errata: `docs/errata/screw-zmp.md`.
 
-use nalgebra::{DMatrix, DVector, Matrix3, Point3, Vector3};
+use nalgebra::{Matrix3, Point3, Vector3};
 use phs_core::rng::SeededRng;
 use screw_zmp::{
     CentroidalMotion, GroundPlane, Line, Pitch, PointContact, PolygonLocation, STANDARD_GRAVITY,
@@ -2249,46 +2249,6 @@ fn falling_pendulum(
     Ok((rows, min_d, inside))
 }
 
-/// Accelerations of a rigid foot at rest flat on the ground, touching it at `corners` (sole
-/// plane z = 0), under the generalised load `q` = (f_z, τ_x, τ_y) about the sole origin: the
-/// solution a = (z̈, φ̈_x, φ̈_y) of the frictionless contact problem M a = q + Jᵀλ, λ ≥ 0,
-/// J a ≥ 0, λᵀ J a = 0 (row i of J = (1, y_i, −x_i)), found by enumerating the active sets of at
-/// most three corners. With M positive definite the accelerations are unique. Horizontal
-/// sliding is excluded (friction holds the foot).
-fn foot_accelerations(
-    corners: &[(f64, f64)],
-    m: &Matrix3<f64>,
-    q: &Vector3<f64>,
-) -> Option<Vector3<f64>> {
-    let rows: Vec<Vector3<f64>> = corners
-        .iter()
-        .map(|&(x, y)| Vector3::new(1.0, y, -x))
-        .collect();
-    let tol = 1e-9 * (1.0 + q.norm());
-    let n = rows.len();
-    (0..1usize << n)
-        .filter(|set: &usize| set.count_ones() <= 3)
-        .find_map(|set| {
-            let active: Vec<usize> = (0..n).filter(|i| set >> i & 1 == 1).collect();
-            let k = active.len();
-            let mut kkt = DMatrix::zeros(3 + k, 3 + k);
-            let mut rhs = DVector::zeros(3 + k);
-            kkt.view_mut((0, 0), (3, 3)).copy_from(m);
-            rhs.rows_mut(0, 3).copy_from(q);
-            for (c, &i) in active.iter().enumerate() {
-                for r in 0..3 {
-                    kkt[(r, 3 + c)] = -rows[i][r];
-                    kkt[(3 + c, r)] = rows[i][r];
-                }
-            }
-            let sol = kkt.lu().solve(&rhs)?;
-            let a = Vector3::new(sol[0], sol[1], sol[2]);
-            let pushes = (0..k).all(|c| sol[3 + c] >= -tol);
-            let stays = (0..n).all(|i| active.contains(&i) || rows[i].dot(&a) >= -tol);
-            (pushes && stays && sol.iter().all(|v| v.is_finite())).then_some(a)
-        })
-}
-
 /// §6.2: "the ZMP lying strictly within the support polygon only tells us that the stance foot
 /// will not start to rotate about one of its edges". Random loads through the ankle (force
 /// pressing the foot down, with tangential components, and an ankle torque) on a rigid foot
@@ -2326,7 +2286,8 @@ fn foot_rotation_cases(cases: usize, foot: &[Point3<f64>; 4]) -> LibResult<([usi
         let z = zmp_on_plane(&ground, &plane, &ZmpOptions::default())?;
         let q = Vector3::new(load.force().z, load.moment().x, load.moment().y);
         // no solution of the contact problem counts against both statements
-        let spin = foot_accelerations(&corners, &m, &q).map_or(f64::NAN, |a| a.y.hypot(a.z));
+        let spin =
+            screw_zmp::sole_accelerations(&corners, &m, &q)?.map_or(f64::NAN, |a| a.y.hypot(a.z));
         let bound = 1e-9 * (1.0 + q.norm() / mass);
         match poly.location(&z.point) {
             PolygonLocation::Inside => {
