@@ -493,14 +493,37 @@ impl BasinGrid {
     }
 }
 
+/// `√(σ_max/σ_min)` of the symmetric 2 × 2 second moment `[[sxx, sxy], [sxy, syy]]`; `None`
+/// if `σ_min` is not > 0 (collinear points, no area) or a moment is not finite.
+fn principal_aspect(sxx: f64, syy: f64, sxy: f64) -> Option<f64> {
+    let tr = sxx + syy;
+    let det = sxx * syy - sxy * sxy;
+    let disc = (tr * tr / 4.0 - det).max(0.0).sqrt();
+    let (big, small) = (tr / 2.0 + disc, tr / 2.0 - disc);
+    (small > 0.0 && big.is_finite()).then(|| (big / small).sqrt())
+}
+
 /// Principal-axis aspect ratio `√(σ_max/σ_min)` of the cells inside a basin on `grid`
 /// (`cells` in the order of [`basin_of_attraction`]), the deviations divided by `scale`: the
 /// eigenvalues `σ` of the covariance of the inside points. 1 for a disc, `a/b` for an ellipse
-/// with semi-axes `a ≥ b`; NaN with fewer than 3 inside cells or a length mismatch.
-pub fn basin_aspect_ratio(grid: &BasinGrid, cells: &[BasinCell], scale: [f64; 2]) -> f64 {
-    if cells.len() != grid.counts[0].saturating_mul(grid.counts[1]) {
-        return f64::NAN;
-    }
+/// with semi-axes `a ≥ b`.
+///
+/// # Errors
+/// [`Error::DimensionMismatch`] if `cells` does not have one entry per grid cell;
+/// [`Error::NonPositive`] for a scale that is not > 0 ([`Error::NonFinite`] if not finite).
+/// `Ok(None)` with fewer than 3 inside cells or collinear ones (no principal axes).
+pub fn basin_aspect_ratio(
+    grid: &BasinGrid,
+    cells: &[BasinCell],
+    scale: [f64; 2],
+) -> Result<Option<f64>> {
+    crate::error::ensure_len(
+        "basin cells (length)",
+        cells.len(),
+        grid.counts[0].saturating_mul(grid.counts[1]),
+    )?;
+    ensure_positive("aspect scale", scale[0])?;
+    ensure_positive("aspect scale", scale[1])?;
     let mut pts = Vec::new();
     for j in 0..grid.counts[1] {
         for i in 0..grid.counts[0] {
@@ -511,7 +534,7 @@ pub fn basin_aspect_ratio(grid: &BasinGrid, cells: &[BasinCell], scale: [f64; 2]
         }
     }
     if pts.len() < 3 {
-        return f64::NAN;
+        return Ok(None);
     }
     let n = pts.len() as f64;
     let (mx, my) = pts
@@ -523,10 +546,7 @@ pub fn basin_aspect_ratio(grid: &BasinGrid, cells: &[BasinCell], scale: [f64; 2]
         syy += (p.1 - my).powi(2) / n;
         sxy += (p.0 - mx) * (p.1 - my) / n;
     }
-    let tr = sxx + syy;
-    let det = sxx * syy - sxy * sxy;
-    let disc = (tr * tr / 4.0 - det).max(0.0).sqrt();
-    ((tr / 2.0 + disc) / (tr / 2.0 - disc).max(1e-300)).sqrt()
+    Ok(principal_aspect(sxx, syy, sxy))
 }
 
 /// A grid of at least 2 points per axis, at most [`MAX_BASIN_CELLS`] cells, finite increasing
@@ -780,17 +800,14 @@ impl RadialBasin {
     }
 
     /// Principal-axis aspect ratio `√(σ_max/σ_min)` of the polygon's central second moment:
-    /// 1 for a disc, `a/b` for an ellipse or rhombus with semi-axes `a ≥ b`; NaN if the polygon
-    /// has no area (all radii 0).
-    pub fn aspect_ratio(&self) -> f64 {
+    /// 1 for a disc, `a/b` for an ellipse or rhombus with semi-axes `a ≥ b`; `None` if the
+    /// polygon has no area (all radii 0) or degenerates to a segment.
+    pub fn aspect_ratio(&self) -> Option<f64> {
         let (a, _, [sxx, syy, sxy]) = self.polygon_moments();
         if a.is_nan() || a <= 0.0 {
-            return f64::NAN;
+            return None;
         }
-        let tr = sxx + syy;
-        let det = sxx * syy - sxy * sxy;
-        let disc = (tr * tr / 4.0 - det).max(0.0).sqrt();
-        ((tr / 2.0 + disc) / (tr / 2.0 - disc)).sqrt()
+        principal_aspect(sxx, syy, sxy)
     }
 }
 

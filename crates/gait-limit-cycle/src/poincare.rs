@@ -155,8 +155,8 @@ pub enum Differences {
 ///
 /// # Errors
 /// [`Error::DimensionMismatch`] for `z` without `map.dim()` entries or `steps` not as long as
-/// `coords`; [`Error::InvalidCount`] for a coordinate outside the section; [`Error::NonFinite`]
-/// for a step that is zero or not finite; [`Error::TrajectoryFailed`] if a stride fails;
+/// `coords`; [`Error::InvalidCount`] for a coordinate outside the section; [`Error::NonPositive`]
+/// for a zero step ([`Error::NonFinite`] for a step that is not finite); [`Error::TrajectoryFailed`] if a stride fails;
 /// integrator errors.
 pub fn difference_jacobian<M: PoincareMap + ?Sized>(
     map: &M,
@@ -178,13 +178,8 @@ pub fn difference_jacobian<M: PoincareMap + ?Sized>(
         }
     }
     for &h in steps {
-        if h == 0.0 {
-            return Err(Error::NonFinite {
-                name: "secant step (zero)",
-                value: h,
-            });
-        }
-        ensure_finite("secant step", h)?;
+        // a step may be negative (a backward difference), not zero
+        ensure_positive("difference step |h|", h.abs())?;
     }
     let base = match scheme {
         Differences::Forward => image(map, z)?,

@@ -286,11 +286,26 @@ fn basin_aspect_ratio_of_an_ellipse() {
             .collect()
     };
     let e = cells(2.0, 1.0);
-    let r = gait_limit_cycle::basin_aspect_ratio(&grid, &e, [1.0, 1.0]);
+    let r = gait_limit_cycle::basin_aspect_ratio(&grid, &e, [1.0, 1.0])
+        .unwrap()
+        .unwrap();
     assert!((r - 2.0).abs() < 0.02, "{r}");
-    let r = gait_limit_cycle::basin_aspect_ratio(&grid, &e, [2.0, 1.0]);
+    let r = gait_limit_cycle::basin_aspect_ratio(&grid, &e, [2.0, 1.0])
+        .unwrap()
+        .unwrap();
     assert!((r - 1.0).abs() < 0.01, "{r}");
-    let r = gait_limit_cycle::basin_aspect_ratio(&grid, &cells(1.5, 1.5), [1.0, 1.0]);
+    let r = gait_limit_cycle::basin_aspect_ratio(&grid, &cells(1.5, 1.5), [1.0, 1.0])
+        .unwrap()
+        .unwrap();
     assert!((r - 1.0).abs() < 0.01, "{r}");
-    assert!(gait_limit_cycle::basin_aspect_ratio(&grid, &e[..10], [1.0, 1.0]).is_nan());
+    assert!(matches!(
+        gait_limit_cycle::basin_aspect_ratio(&grid, &e[..10], [1.0, 1.0]),
+        Err(Error::DimensionMismatch { .. })
+    ));
+    assert!(gait_limit_cycle::basin_aspect_ratio(&grid, &e, [0.0, 1.0]).is_err());
+    // a thin line of inside cells has no principal axes: no ratio
+    assert_eq!(
+        gait_limit_cycle::basin_aspect_ratio(&grid, &cells(2.0, 0.01), [1.0, 1.0]),
+        Ok(None)
+    );
 }

@@ -146,6 +146,15 @@ fn hunt_crossley_restitution_decreases_monotonically_with_damping() {
         1.0
     );
     assert!(report.restitution(0.0).is_err() && report.restitution(f64::NAN).is_err());
+    // a law built field by field is validated again
+    let hand = HuntCrossley {
+        damping: -1.0,
+        ..report
+    };
+    assert!(matches!(
+        hand.restitution(v0),
+        Err(gait_limit_cycle::Error::Negative { .. })
+    ));
 }
 
 // ---------------------------------------------------------------------------------------------

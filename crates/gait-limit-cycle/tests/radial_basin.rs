@@ -72,15 +72,15 @@ fn rhombus_basin_has_its_closed_form_moments() {
             rb.area()
         );
         assert!(
-            (rb.aspect_ratio() - a / b).abs() <= SHAPE_TOL,
+            (rb.aspect_ratio().unwrap() - a / b).abs() <= SHAPE_TOL,
             "n = {n}: {}",
-            rb.aspect_ratio()
+            rb.aspect_ratio().unwrap()
         );
         assert!(rb.failures.iter().all(|f| *f == Some(FailureMode::Fell)));
     }
     // in units of (a, b) the same basin is the unit ℓ¹ ball: aspect 1
     let rb = radial_basin(&map, &[0.0; 3], [0, 1], [a, b], &opts(8), &CRIT).unwrap();
-    assert!((rb.aspect_ratio() - 1.0).abs() <= SHAPE_TOL);
+    assert!((rb.aspect_ratio().unwrap() - 1.0).abs() <= SHAPE_TOL);
     assert!((rb.area() - 2.0).abs() <= SHAPE_TOL);
 }
 
@@ -100,7 +100,10 @@ fn disc_basin_is_isotropic() {
         let rb = radial_basin(&disc, &[0.0; 3], [0, 1], [1.0, 1.0], &opts(n), &CRIT).unwrap();
         let area = 0.5 * n as f64 * r * r * (2.0 * std::f64::consts::PI / n as f64).sin();
         assert!((rb.area() - area).abs() <= SHAPE_TOL, "n = {n}");
-        assert!((rb.aspect_ratio() - 1.0).abs() <= SHAPE_TOL, "n = {n}");
+        assert!(
+            (rb.aspect_ratio().unwrap() - 1.0).abs() <= SHAPE_TOL,
+            "n = {n}"
+        );
     }
     // a basin unbounded within s_max: every ray reaches s_max without a failure
     let rb = radial_basin(&map, &[0.0; 3], [1, 2], [1.0, 1.0], &opts(6), &CRIT).unwrap();
@@ -145,7 +148,7 @@ fn walker_radii_match_largest_disturbance_and_repeat() {
         assert_eq!(s, *r);
     }
     // the walker's basin is thin: its polygon is elongated (Schwab & Wisse 2001)
-    assert!(rb.aspect_ratio() > 1.0);
+    assert!(rb.aspect_ratio().unwrap() > 1.0);
 }
 
 #[test]
@@ -196,5 +199,5 @@ fn bad_radial_inputs_are_typed_errors() {
     };
     let rb = radial_basin(&none, &c, [0, 1], one, &opts(8), &CRIT).unwrap();
     assert!(rb.radii.iter().all(|&r| r == 0.0));
-    assert!(rb.aspect_ratio().is_nan());
+    assert!(rb.aspect_ratio().is_none());
 }

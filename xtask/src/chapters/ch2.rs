@@ -2221,8 +2221,8 @@ fn basin<M: PoincareMap>(
 }
 
 /// Principal-axis aspect ratio of the inside cells (deviations divided by `scale`).
-fn aspect(b: &BasinResult, scale: [f64; 2]) -> f64 {
-    glc::basin_aspect_ratio(&b.grid, &b.cells, scale)
+fn aspect(b: &BasinResult, scale: [f64; 2]) -> glc::Result<f64> {
+    Ok(glc::basin_aspect_ratio(&b.grid, &b.cells, scale)?.unwrap_or(f64::NAN))
 }
 
 fn basin_figure(title: &str, b: &BasinResult, xl: &str, yl: &str) -> String {
@@ -2261,7 +2261,7 @@ fn fig_2_8(ctx: &Ctx) -> Result<ChapterPart> {
     };
     let sb = basin(ctx, "basin simplest walker", &map, &fp.z, grid, &crit).map_err(&er)?;
     let frac = sb.cells.iter().filter(|c| c.inside).count() as f64 / sb.cells.len() as f64;
-    let asp = aspect(&sb, [0.1, 0.1]);
+    let asp = aspect(&sb, [0.1, 0.1]).map_err(&er)?;
     part.claims.push(
         Claim::check(
             "ch2.fig_2_8.simplest_basin_thin",
@@ -2311,7 +2311,7 @@ fn fig_2_8(ctx: &Ctx) -> Result<ChapterPart> {
         let map = compass_map(g).map_err(&er)?;
         let fp = fixed_point(&map, &nearest_z(&branch, g)).map_err(&er)?;
         let rb = glc::radial_basin(&map, &fp.z, [0, 1], scale, &radial_opts, &crit).map_err(&er)?;
-        aspects.push(rb.aspect_ratio());
+        aspects.push(rb.aspect_ratio().unwrap_or(f64::NAN));
         for (a, r) in rb.angles.iter().zip(&rb.radii) {
             boundary_rows.push(vec![
                 g,

@@ -99,7 +99,8 @@ impl HuntCrossley {
     /// Solved by bisection on `e ∈ (0, min(1, 1/x))` to the spacing of f64.
     ///
     /// # Errors
-    /// [`Error::NonPositive`] for a `v₀` that is not > 0 ([`Error::NonFinite`] if not finite).
+    /// [`Error::NonPositive`] for a `v₀` that is not > 0 ([`Error::NonFinite`] if not finite);
+    /// the errors of [`Self::new`] for a law built field by field.
     ///
     /// ```
     /// use gait_limit_cycle::compliant::HuntCrossley;
@@ -108,6 +109,8 @@ impl HuntCrossley {
     /// # Ok::<(), gait_limit_cycle::Error>(())
     /// ```
     pub fn restitution(&self, v0: f64) -> Result<f64> {
+        // the fields are public: validate the law again on the way in
+        Self::new(self.stiffness, self.damping, self.exponent)?;
         ensure_positive("impact velocity", v0)?;
         let x = self.damping * v0 / self.stiffness;
         if x == 0.0 {

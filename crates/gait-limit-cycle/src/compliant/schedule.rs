@@ -4,11 +4,14 @@
 use crate::error::{Error, Result, ensure_finite};
 
 /// A rule `K(γ)` giving the scaled leg stiffness (`k L/((M + m) g)`, dimensionless, see
-/// [`super::CompliantParams::with_compliant_legs`]) for a slope γ (rad).
+/// [`super::CompliantParams::with_compliant_legs`]) for a slope γ (rad). Built only by the
+/// validating [`StiffnessSchedule::fit_line`] and [`StiffnessSchedule::lookup`] (the variants
+/// can be matched, not constructed, outside this crate; serialised, not deserialised).
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub enum StiffnessSchedule {
     /// `K(γ) = intercept + slope · γ`, clamped to `[k_min, k_max]`.
+    #[non_exhaustive]
     Line {
         /// `K` at γ = 0.
         intercept: f64,
@@ -20,6 +23,7 @@ pub enum StiffnessSchedule {
         k_max: f64,
     },
     /// The `K` of the nearest tabulated slope (ties: the one listed first).
+    #[non_exhaustive]
     Lookup {
         /// `(γ, K)` pairs.
         table: Vec<(f64, f64)>,
@@ -115,7 +119,7 @@ impl StiffnessSchedule {
                         }
                         _ => Some(*p),
                     })
-                    .map_or(f64::NAN, |p| p.1)
+                    .map_or(f64::NAN, |p| p.1) // not reached: `lookup` refuses an empty table
             }
         }
     }
