@@ -351,7 +351,8 @@ pub struct StepDownScan {
 /// With `stop_at_first_failure` the scan ends at the first failure.
 ///
 /// # Errors
-/// [`Error::Empty`] for no centre; errors of [`trial`].
+/// [`Error::Empty`] for no centre; [`Error::InvalidRange`] for heights that are not strictly
+/// increasing; [`Error::NonFinite`] for a non-finite height; errors of [`trial`].
 pub fn step_down_scan<W: Walker + ?Sized>(
     walker: &W,
     centres: &[Vec<f64>],
@@ -361,6 +362,18 @@ pub fn step_down_scan<W: Walker + ?Sized>(
 ) -> Result<StepDownScan> {
     let first = centres.first().ok_or(Error::Empty { name: "centres" })?;
     ensure_len("centre (length)", first.len(), walker.dim())?;
+    // the continuous limit assumes heights in increasing order
+    if heights
+        .windows(2)
+        .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+    {
+        return Err(Error::InvalidRange {
+            name: "step-down heights (strictly increasing)",
+            min: heights.first().copied().unwrap_or(f64::NAN),
+            max: heights.last().copied().unwrap_or(f64::NAN),
+            count: heights.len(),
+        });
+    }
     let start = walker.start_at(first);
     let mut recovered = Vec::with_capacity(heights.len());
     let mut continuous = 0.0;

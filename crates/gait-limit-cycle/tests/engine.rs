@@ -185,6 +185,10 @@ fn step_down_scan_and_robustness_agree() {
         Err(Error::Empty { .. })
     ));
     assert!(matches!(
+        step_down_scan(&map, &centre, &[2e-4, 1e-4], &crit, true),
+        Err(Error::InvalidRange { .. })
+    ));
+    assert!(matches!(
         step_down_robustness(&map, &[vec![0.0]], &opts, &crit),
         Err(Error::DimensionMismatch { .. })
     ));
